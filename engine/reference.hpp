@@ -41,11 +41,14 @@ struct SampledSignal {
 };
 
 /// numpy.interp per column: linear between samples, held at the first/last value outside.
-/// Writes one value per column of `samples.values` into `out`. Never allocates.
+/// Writes one value per column of `samples.values` into `out`. Never allocates. Throws
+/// std::invalid_argument when `out` has the wrong size or the signal is empty or inconsistent.
 void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::VectorXd> out);
 
 /// numpy.gradient along rows with sample spacing from `times`: second-order central differences
-/// inside (non-uniform spacing formula), first-order one-sided at both ends.
+/// inside (non-uniform spacing formula), first-order one-sided at both ends. As numpy, equal
+/// spacing uses (f_{i+1} − f_{i−1})/(2h). Throws std::invalid_argument for fewer than 2 samples,
+/// a size mismatch or times that are not finite and strictly increasing.
 Eigen::MatrixXd numpy_gradient(const Eigen::MatrixXd& values, const std::vector<double>& times);
 
 /// Joint reference stored as samples of q, q̇, q̈, each read by linear interpolation.
