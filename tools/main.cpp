@@ -1,1 +1,217 @@
-int main() { return 0; }
+// skelarm — the command-line interface: subcommands wire io → engine → JSON on stdout.
+//
+// Exit codes (DESIGN.md): 0 success; 1 finished but failed (an IK solve that did not succeed);
+// 2 bad input or usage; 3 an output could not be written. Every error is one line on stderr.
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "cli_values.hpp"
+#include "commands.hpp"
+#include "engine/arm_model.hpp"
+#include "engine/ik.hpp"
+#include "engine/io/input_error.hpp"
+#include "engine/io/robot_file.hpp"
+
+namespace skelarm::cli {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitOutput = 3;
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ')
+    s.pop_back();
+  return s;
+}
+
+void print_error(const std::string& message) {
+  std::cerr << "skelarm: " << one_line(message) << '\n';
+}
+
+/// Writes `j` to stdout; exit code 3 when that fails.
+int print_json(const Json& j) {
+  if (!all_finite(j))
+    std::cerr << "skelarm: warning: some results are not finite and are printed as null\n";
+  std::cout << j.dump(2) << '\n' << std::flush;
+  if (!std::cout) {
+    print_error("cannot write the result to standard output");
+    return kExitOutput;
+  }
+  return kExitOk;
+}
+
+struct InspectArgs {
+  std::string robot, q, dq, ddq, tau, gravity;
+};
+
+struct IkArgs {
+  std::string robot, target, q0, method, max_iterations, tolerance, damping;
+};
+
+int run_inspect(const ArmModel& arm, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                const Eigen::VectorXd& ddq, const Eigen::VectorXd& tau,
+                const Eigen::Vector2d& gravity) {
+  const Json j = inspect_json(arm, q, dq, ddq, tau, gravity);
+  if (j["forward_dynamics_ddq"].is_null())
+    std::cerr << "skelarm: warning: the mass matrix is singular at this q; "
+                 "forward_dynamics_ddq and kinetic_energy_rate are null\n";
+  return print_json(j);
+}
+
+int inspect_command(const InspectArgs& a, const CLI::App& sub) {
+  const io::RobotFile robot = io::load_robot_file(a.robot);
+  const ValueParser p(a.robot);
+  const auto n = static_cast<std::size_t>(robot.arm.dof());
+  const auto joints = [&](const char* option, const std::string& text) -> Eigen::VectorXd {
+    if (sub.count(option) == 0) return Eigen::VectorXd::Zero(robot.arm.dof());
+    return p.list(option, text, n, "one per joint");
+  };
+  const Eigen::VectorXd q = p.list("--q", a.q, n, "one per joint");
+  const Eigen::VectorXd dq = joints("--dq", a.dq);
+  const Eigen::VectorXd ddq = joints("--ddq", a.ddq);
+  const Eigen::VectorXd tau = joints("--tau", a.tau);
+  const Eigen::Vector2d gravity = sub.count("--gravity") == 0
+                                      ? Eigen::Vector2d::Zero()
+                                      : Eigen::Vector2d(p.list("--gravity", a.gravity, 2, "gx,gy"));
+  return run_inspect(robot.arm, q, dq, ddq, tau, gravity);
+}
+
+int ik_command(const IkArgs& a, const CLI::App& sub) {
+  const io::RobotFile robot = io::load_robot_file(a.robot);
+  const ValueParser p(a.robot);
+  const auto n = static_cast<std::size_t>(robot.arm.dof());
+  const Eigen::Vector2d target(p.list("--target", a.target, 2, "x,y"));
+  const Eigen::VectorXd q0 =
+      sub.count("--q0") == 0 ? robot.q0() : p.list("--q0", a.q0, n, "one per joint");
+  IkOptions options;
+  if (sub.count("--method") != 0) {
+    try {
+      options.method = parse_ik_method(a.method);
+    } catch (const std::invalid_argument& e) {
+      p.fail("--method", e.what());
+    }
+  }
+  if (sub.count("--max-iterations") != 0)
+    options.max_iterations = p.integer_at_least("--max-iterations", a.max_iterations, 1);
+  if (sub.count("--tolerance") != 0)
+    options.position_tolerance = p.number_at_least("--tolerance", a.tolerance, 0.0);
+  if (sub.count("--damping") != 0) options.damping = p.number_at_least("--damping", a.damping, 0.0);
+
+  IkResult result;
+  try {
+    result = solve_ik(robot.arm, target, q0, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(a.robot + ": " + e.what());
+  }
+  const int code = print_json(ik_json(target, q0, options, result));
+  return code != kExitOk ? code : (result.success ? kExitOk : kExitFailed);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "skelarm: planar N-link robot-arm simulator. Units are SI and radians on the command "
+      "line; degrees only in TOML files.\nWith no arguments, prints `inspect` of the built-in "
+      "2-link arm at its reach start pose (34.4°, 57.3°).",
+      "skelarm"};
+  app.set_version_flag("--version", SKELARM_VERSION);
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Examples:\n"
+      "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
+      "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n"
+      "Exit codes: 0 success, 1 finished but failed, 2 bad input or usage, 3 output not written.");
+
+  InspectArgs ia;
+  CLI::App* inspect = app.add_subcommand(
+      "inspect", "Kinematics and dynamics of the arm at one state, as one JSON object");
+  inspect->add_option("ROBOT", ia.robot, "robot or scenario TOML file ([skeleton] section)")
+      ->type_name("FILE")
+      ->required();
+  inspect->add_option("--q", ia.q, "joint angles (rad), comma-separated, one per joint")
+      ->type_name("Q1,...,Qn")
+      ->required();
+  inspect->add_option("--dq", ia.dq, "joint velocities (rad/s), default 0")->type_name("V1,...,Vn");
+  inspect->add_option("--ddq", ia.ddq, "joint accelerations (rad/s²), default 0")
+      ->type_name("A1,...,An");
+  inspect->add_option("--tau", ia.tau, "joint torques (N·m) for forward dynamics, default 0")
+      ->type_name("T1,...,Tn");
+  inspect
+      ->add_option("--gravity", ia.gravity,
+                   "gravity (m/s²) for bias and inverse/forward dynamics, default 0,0")
+      ->type_name("GX,GY");
+  inspect->footer(
+      "Example:\n"
+      "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2 --tau=1,0 --gravity=0,-9.81\n"
+      "Negative values: --q=-0.1,0.2 (or --q -0.1,0.2).");
+
+  IkArgs ka;
+  CLI::App* ik = app.add_subcommand("ik", "One inverse-kinematics solve for the endpoint, as JSON");
+  ik->add_option("ROBOT", ka.robot, "robot or scenario TOML file ([skeleton] section)")
+      ->type_name("FILE")
+      ->required();
+  ik->add_option("--target", ka.target, "endpoint target (m)")->type_name("X,Y")->required();
+  ik->add_option("--q0", ka.q0, "start joint angles (rad); default: the links' q0, else 0")
+      ->type_name("Q1,...,Qn");
+  ik->add_option("--method", ka.method,
+                 "lm_sugihara (default), lm, sr_inverse, pseudoinverse or nr")
+      ->type_name("METHOD");
+  ik->add_option("--max-iterations", ka.max_iterations, "iteration limit (default 100)")
+      ->type_name("N");
+  ik->add_option("--tolerance", ka.tolerance, "endpoint position tolerance (m, default 1e-6)")
+      ->type_name("M");
+  ik->add_option("--damping", ka.damping, "damping added to the normal matrix (default 1e-3)")
+      ->type_name("D");
+  ik->footer(
+      "Example:\n"
+      "  skelarm ik reach.toml --target=0.55,1.21 --q0=0.6,1.0 --method=lm_sugihara\n"
+      "Exit code 1 when the solve did not succeed (the JSON is printed either way).");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    const char* help = inspect->parsed() ? "skelarm inspect --help"
+                       : ik->parsed()    ? "skelarm ik --help"
+                                         : "skelarm --help";
+    throw UsageError(one_line(e.what()) + " (see '" + help + "')");
+  }
+
+  if (inspect->parsed()) return inspect_command(ia, *inspect);
+  if (ik->parsed()) return ik_command(ka, *ik);
+  // No subcommand: the built-in arm at the reach.toml start pose.
+  const ArmModel arm = default_two_link_arm();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.dof());
+  return run_inspect(arm, io::deg2rad({34.4, 57.3}), zero, zero, zero, Eigen::Vector2d::Zero());
+}
+
+}  // namespace
+}  // namespace skelarm::cli
+
+int main(int argc, char** argv) {
+  using namespace skelarm;
+  try {
+    return cli::run(argc, argv);
+  } catch (const io::InputError& e) {
+    cli::print_error(e.what());
+    return cli::kExitBadInput;
+  } catch (const cli::UsageError& e) {
+    cli::print_error(e.what());
+    return cli::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    cli::print_error(e.what());
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    cli::print_error(std::string("internal error: ") + e.what());
+    return cli::kExitFailed;
+  }
+}

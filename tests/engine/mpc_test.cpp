@@ -220,10 +220,9 @@ TEST_CASE("MPC endpoint weight needs a task reference", "[mpc]") {
 namespace {
 
 std::shared_ptr<SampledJointReference> reach_reference(const nlohmann::json& jr) {
-  return std::make_shared<SampledJointReference>(jr["times"].get<std::vector<double>>(),
-                                                 test::to_matrix(jr["q"]),
-                                                 test::to_matrix(jr["dq"]),
-                                                 test::to_matrix(jr["ddq"]));
+  return std::make_shared<SampledJointReference>(
+      jr["times"].get<std::vector<double>>(), test::to_matrix(jr["q"]), test::to_matrix(jr["dq"]),
+      test::to_matrix(jr["ddq"]));
 }
 
 double mpc_reach_final_error(const nlohmann::json& run, double dt, int* fallbacks) {
@@ -270,7 +269,8 @@ TEST_CASE("hard_limits keeps the arm off a stop that the soft penalty hits", "[m
   const ArmModel arm(0.0, links);
   const Eigen::VectorXd q0 = Eigen::Vector2d(30 * kDeg, 20 * kDeg);
   const Eigen::VectorXd q1 = Eigen::Vector2d(10 * kDeg, 100 * kDeg);
-  auto reference = std::make_shared<PointToPointJointReference>(q0, q1, 1.0, Schedule::minimum_jerk);
+  auto reference =
+      std::make_shared<PointToPointJointReference>(q0, q1, 1.0, Schedule::minimum_jerk);
   ControlledOptions so;
   so.duration = 1.5;
   so.dt = 0.01;

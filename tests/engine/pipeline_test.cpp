@@ -18,8 +18,8 @@ using Catch::Matchers::WithinRel;
 
 namespace {
 
-constexpr double kSampleTol = 1e-9;    // reference README: computed-torque samples
-constexpr double kStatRelTol = 1e-6;   // reference README: statistics
+constexpr double kSampleTol = 1e-9;   // reference README: computed-torque samples
+constexpr double kStatRelTol = 1e-6;  // reference README: statistics
 
 struct ErrorStats {
   double rms{0}, max{0}, mean{0}, final{0};
@@ -40,7 +40,8 @@ ErrorStats stats(const std::vector<double>& norms) {
 
 }  // namespace
 
-TEST_CASE("reach.toml with computed torque end to end matches the reference", "[pipeline][conformance]") {
+TEST_CASE("reach.toml with computed torque end to end matches the reference",
+          "[pipeline][conformance]") {
   const auto ref = test::load_reference_json("scenarios.json");
   if (!ref) return;
   const nlohmann::json& run = (*ref)["runs"][0];
@@ -103,7 +104,8 @@ TEST_CASE("computed torque traces an ellipse after the initial transient", "[pip
   const int tip = r.log.index("tip");
   double worst = 0;
   for (std::size_t k = 0; k < r.log.frames(); ++k)
-    if (r.log.time()[k] > 0.5) worst = std::max(worst, (r.log.at(tip, k) - curve.sample(r.log.time()[k]).p).norm());
+    if (r.log.time()[k] > 0.5)
+      worst = std::max(worst, (r.log.at(tip, k) - curve.sample(r.log.time()[k]).p).norm());
   // IK samples every 10 ms joined linearly: the chord error of the joint reference dominates.
   CHECK(worst < 2e-3);
 }

@@ -26,11 +26,14 @@ constexpr double kStatRelTol = 1e-6;
 Eigen::VectorXd deg2rad(std::initializer_list<double> deg) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(deg.size()));
   Eigen::Index i = 0;
-  for (double d : deg) q[i++] = d * (M_PI / 180.0);
+  for (double d : deg)
+    q[i++] = d * (M_PI / 180.0);
   return q;
 }
 
-std::vector<double> to_std(const nlohmann::json& j) { return j.get<std::vector<double>>(); }
+std::vector<double> to_std(const nlohmann::json& j) {
+  return j.get<std::vector<double>>();
+}
 
 std::shared_ptr<SampledJointReference> joint_reference_from(const nlohmann::json& jr) {
   return std::make_shared<SampledJointReference>(to_std(jr["times"]), test::to_matrix(jr["q"]),
@@ -71,7 +74,8 @@ TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conf
   const ArmModel arm = default_two_link_arm();
   const RobotState start{test::to_vector(run["resolved"]["initial_q"]), Eigen::Vector2d::Zero()};
   auto reference = joint_reference_from(run["joint_reference"]);
-  ComputedTorque ct(arm, reference, Eigen::Vector2d::Constant(200.0), Eigen::Vector2d::Constant(30.0));
+  ComputedTorque ct(arm, reference, Eigen::Vector2d::Constant(200.0),
+                    Eigen::Vector2d::Constant(30.0));
   ControlledOptions o;
   o.duration = 2.0;
   o.dt = 0.002;
@@ -83,7 +87,8 @@ TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conf
 
   const nlohmann::json& s = run["samples"];
   const auto stride = s["stride_frames"].get<std::size_t>();
-  const int q = log.index("q"), dq = log.index("dq"), tau = log.index("tau"), tip = log.index("tip");
+  const int q = log.index("q"), dq = log.index("dq"), tau = log.index("tau"),
+            tip = log.index("tip");
   for (std::size_t i = 0; i < s["t"].size(); ++i) {
     const std::size_t k = std::min(i * stride, log.frames() - 1);
     INFO("sample " << i << " (frame " << k << ")");
@@ -116,7 +121,8 @@ TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conf
              WithinRel(run["final_endpoint_error"].get<double>(), kStatRelTol));
 }
 
-TEST_CASE("computed torque with an exact model gives linear error dynamics", "[simulate][control]") {
+TEST_CASE("computed torque with an exact model gives linear error dynamics",
+          "[simulate][control]") {
   // ë + K_d ė + K_p e = 0 with e(0) = e0, ė(0) = 0 and a constant reference; adaptive
   // integration (rtol 1e-6) keeps the closed loop within ~1e-6 of the analytic solution.
   constexpr double kErrorDynamicsTol = 2e-5;
@@ -128,8 +134,8 @@ TEST_CASE("computed torque with an exact model gives linear error dynamics", "[s
   ComputedTorque ct(arm, reference, Eigen::Vector2d::Constant(kp), Eigen::Vector2d::Constant(kd));
   AdaptiveOptions ao;
   ao.dt = 0.05;
-  const SimulationResult r = simulate_robot(arm, {q_r - e0, Eigen::Vector2d::Zero()}, 1.0,
-                                            as_torque_function(ct, 2), ao);
+  const SimulationResult r =
+      simulate_robot(arm, {q_r - e0, Eigen::Vector2d::Zero()}, 1.0, as_torque_function(ct, 2), ao);
   for (std::size_t k = 0; k < r.time.size(); ++k) {
     const double t = r.time[k];
     const Eigen::VectorXd expected = e0 * (1 + 10 * t) * std::exp(-10 * t);
@@ -151,7 +157,8 @@ TEST_CASE("the three tracking controllers track a joint-space reach", "[simulate
   double worst[3] = {0, 0, 0};
   Controller* controllers[3] = {&pd, &ff, &ct};
   for (int c = 0; c < 3; ++c) {
-    const ControlledRun r = simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, *controllers[c], o);
+    const ControlledRun r =
+        simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, *controllers[c], o);
     REQUIRE(r.status == RunStatus::ok);
     REQUIRE(r.log.producer == controllers[c]->name());
     const int err = r.log.index("error");
@@ -172,10 +179,12 @@ TEST_CASE("a controller model with mass error still tracks, less well", "[simula
   ControlledOptions o;
   o.duration = 1.5;
   auto worst_error = [&](const ArmModel& model) {
-    ComputedTorque ct(model, reference, Eigen::Vector2d::Constant(200), Eigen::Vector2d::Constant(30));
+    ComputedTorque ct(model, reference, Eigen::Vector2d::Constant(200),
+                      Eigen::Vector2d::Constant(30));
     const ControlledRun r = simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, ct, o);
     double w = 0;
-    for (std::size_t k = 0; k < r.log.frames(); ++k) w = std::max(w, r.log.at(r.log.index("error"), k).norm());
+    for (std::size_t k = 0; k < r.log.frames(); ++k)
+      w = std::max(w, r.log.at(r.log.index("error"), k).norm());
     return w;
   };
   const double exact = worst_error(arm), wrong = worst_error(arm.scaled(1.2, 1.2));
@@ -189,7 +198,8 @@ TEST_CASE("simulate_controlled frames, time and the final frame", "[simulate]") 
   ControlledOptions o;
   o.duration = 0.1;
   o.dt = 0.03;  // 0.1/0.03 = 3.33 → 3 steps
-  const ControlledRun r = simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, c, o);
+  const ControlledRun r =
+      simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, c, o);
   REQUIRE(r.log.frames() == 4);
   double t = 0;
   for (std::size_t k = 0; k < 4; ++k) {
@@ -209,14 +219,16 @@ TEST_CASE("hard joint stops clamp the angle and zero the velocity", "[simulate]"
   ConstantTorque push(Eigen::VectorXd::Constant(1, 2.0));
   ControlledOptions o;
   o.duration = 1.0;
-  const ControlledRun stopped = simulate_controlled(arm, {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)}, push, o);
+  const ControlledRun stopped =
+      simulate_controlled(arm, {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)}, push, o);
   const int q = stopped.log.index("q"), dq = stopped.log.index("dq");
   const std::size_t last = stopped.log.frames() - 1;
   CHECK(stopped.log.at(q, last)[0] == 0.5);
   CHECK(stopped.log.at(dq, last)[0] == 0.0);
   CHECK(stopped.limit_contacts > 0);
   o.enforce_limits = false;
-  const ControlledRun free = simulate_controlled(arm, {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)}, push, o);
+  const ControlledRun free =
+      simulate_controlled(arm, {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)}, push, o);
   CHECK(free.log.at(q, last)[0] > 0.5);
   CHECK(free.limit_contacts == 0);
 }
@@ -231,11 +243,11 @@ TEST_CASE("an endpoint disturbance acts in its window and is logged", "[simulate
   const RobotState s0{Eigen::Vector2d(0.3, 0.4), Eigen::Vector2d::Zero()};
   const ControlledRun r = simulate_controlled(arm, s0, zero, o);
   const int f = r.log.index("f_ext"), q = r.log.index("q");
-  CHECK(r.log.at(f, 5)[1] == 0.0);           // t = 0.05
-  CHECK(r.log.at(f, 12)[1] == 5.0);          // t = 0.12
-  CHECK(r.log.at(f, 17)[0] == 1.0);          // t = 0.17: both active
+  CHECK(r.log.at(f, 5)[1] == 0.0);   // t = 0.05
+  CHECK(r.log.at(f, 12)[1] == 5.0);  // t = 0.12
+  CHECK(r.log.at(f, 17)[0] == 1.0);  // t = 0.17: both active
   CHECK(r.log.at(f, 17)[1] == 5.0);
-  CHECK(r.log.at(q, 10) == s0.q);            // nothing moves before the push
+  CHECK(r.log.at(q, 10) == s0.q);  // nothing moves before the push
   CHECK(r.log.at(q, 30) != s0.q);
   // The push moves the endpoint along +y initially: compare with the Jacobian-transpose torque.
   ConstantTorque equivalent(Eigen::Vector2d::Zero());
@@ -248,7 +260,8 @@ TEST_CASE("a non-finite torque stops the run as diverged", "[simulate]") {
   ControlledOptions o;
   o.duration = 1.0;
   o.dt = 0.01;
-  const ControlledRun r = simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, bad, o);
+  const ControlledRun r =
+      simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, bad, o);
   CHECK(r.status == RunStatus::diverged);
   CHECK_THAT(r.diverged_at, WithinAbs(0.05, 1e-12));
   CHECK(r.reason == "non-finite torque from NanAfter");
@@ -258,14 +271,16 @@ TEST_CASE("a non-finite torque stops the run as diverged", "[simulate]") {
 
 TEST_CASE("an unstable loop is reported as diverged, not a crash", "[simulate]") {
   const ArmModel arm = default_two_link_arm();
-  auto reference = std::make_shared<PointToPointJointReference>(Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1), 1.0, Schedule::linear);
+  auto reference = std::make_shared<PointToPointJointReference>(
+      Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1), 1.0, Schedule::linear);
   // Gains far beyond the 1/dt stability limit of the explicit loop blow the state up.
   JointPD wild(reference, Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(1e7));
   ControlledOptions o;
   o.duration = 5.0;
   o.dt = 0.01;
   o.enforce_limits = false;
-  const ControlledRun r = simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, wild, o);
+  const ControlledRun r =
+      simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, wild, o);
   CHECK(r.status == RunStatus::diverged);
   CHECK(r.diverged_at < 5.0);
   CHECK(!r.reason.empty());
@@ -273,9 +288,11 @@ TEST_CASE("an unstable loop is reported as diverged, not a crash", "[simulate]")
 
 TEST_CASE("two identical runs give bit-identical logs", "[simulate][determinism]") {
   const ArmModel arm = default_two_link_arm();
-  auto reference = std::make_shared<PointToPointJointReference>(deg2rad({34.4, 57.3}), deg2rad({0.0, 90.0}), 1.0, Schedule::minimum_jerk);
+  auto reference = std::make_shared<PointToPointJointReference>(
+      deg2rad({34.4, 57.3}), deg2rad({0.0, 90.0}), 1.0, Schedule::minimum_jerk);
   auto once = [&] {
-    ComputedTorque ct(arm, reference, Eigen::Vector2d::Constant(200), Eigen::Vector2d::Constant(30));
+    ComputedTorque ct(arm, reference, Eigen::Vector2d::Constant(200),
+                      Eigen::Vector2d::Constant(30));
     ControlledOptions o;
     o.disturbances = {{0.5, 0.7, {0.3, 0.0}}};
     return simulate_controlled(arm, {deg2rad({34.4, 57.3}), Eigen::Vector2d::Zero()}, ct, o).log;
@@ -288,15 +305,19 @@ TEST_CASE("controller and simulation input errors", "[simulate][errors]") {
   CHECK_THROWS_WITH(expand_gain("kp", {1, 2, 3}, 2), "kp has 3 values but the arm has 2 joints");
   CHECK_THROWS_WITH(expand_gain("kd", {-1}, 2), "kd: expected finite gains >= 0, got -1");
   CHECK(expand_gain("kp", {7}, 3) == Eigen::Vector3d::Constant(7));
-  auto reference = std::make_shared<PointToPointJointReference>(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), 1.0, Schedule::linear);
-  CHECK_THROWS_WITH(ComputedTorque(arm, reference, Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones()),
-                    "joint reference has 3 values but the arm has 2 joints");
+  auto reference = std::make_shared<PointToPointJointReference>(
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), 1.0, Schedule::linear);
+  CHECK_THROWS_WITH(
+      ComputedTorque(arm, reference, Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones()),
+      "joint reference has 3 values but the arm has 2 joints");
   ConstantTorque c(Eigen::Vector2d::Zero());
   ControlledOptions o;
   o.dt = 0;
-  CHECK_THROWS_WITH(simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, c, o),
-                    "simulate_controlled: dt must be > 0, got 0");
+  CHECK_THROWS_WITH(
+      simulate_controlled(arm, {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}, c, o),
+      "simulate_controlled: dt must be > 0, got 0");
   o.dt = 0.01;
-  CHECK_THROWS_WITH(simulate_controlled(arm, {Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()}, c, o),
-                    "initial q has 3 values but the arm has 2 joints");
+  CHECK_THROWS_WITH(
+      simulate_controlled(arm, {Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero()}, c, o),
+      "initial q has 3 values but the arm has 2 joints");
 }

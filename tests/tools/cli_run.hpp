@@ -1,0 +1,87 @@
+#pragma once
+// Running the built skelarm executable from tests: arguments, stdout, stderr, exit code.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace skelarm::test {
+
+struct RunResult {
+  int exit_code{-1};
+  std::string out;
+  std::string err;
+};
+
+/// A folder of this test process under the system temp folder, created on first use and
+/// removed when the process exits.
+inline std::filesystem::path scratch_dir() {
+  struct Dir {
+    std::filesystem::path path;
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir{[] {
+    const auto p = std::filesystem::temp_directory_path() /
+                   ("skelarm_cli_test_" + std::to_string(static_cast<long>(::getpid())));
+    std::filesystem::create_directories(p);
+    return p;
+  }()};
+  return dir.path;
+}
+
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// Writes `text` to scratch_dir()/name and returns the path.
+inline std::filesystem::path write_scratch_file(const std::string& name, const std::string& text) {
+  const auto path = scratch_dir() / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+/// Runs SKELARM_BINARY with `args` (no shell interpretation of them).
+inline RunResult run_skelarm(const std::vector<std::string>& args) {
+  static std::atomic<int> counter{0};
+  const int id = counter++;
+  const auto out = scratch_dir() / ("stdout_" + std::to_string(id));
+  const auto err = scratch_dir() / ("stderr_" + std::to_string(id));
+  std::string cmd = shell_quote(SKELARM_BINARY);
+  for (const std::string& a : args)
+    cmd.append(" ").append(shell_quote(a));
+  cmd.append(" >").append(shell_quote(out.string()));
+  cmd.append(" 2>").append(shell_quote(err.string())).append(" </dev/null");
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+}  // namespace skelarm::test
