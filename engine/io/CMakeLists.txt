@@ -4,3 +4,9 @@ add_library(skelarm_io STATIC ${SKELARM_IO_SOURCES})
 add_library(skelarm::io ALIAS skelarm_io)
 target_link_libraries(skelarm_io PUBLIC skelarm::engine PRIVATE tomlplusplus::tomlplusplus)
 skelarm_target_defaults(skelarm_io)
+# .sklog.npz archives (statelog_file.cpp) are read and written with libzip. Found through
+# pkg-config: Debian 12's libzip CMake config fails unless the zipcmp/zipmerge/ziptool
+# packages are installed too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip>=1.6)  # 1.6: zip_file_set_dostime
+target_link_libraries(skelarm_io PRIVATE PkgConfig::LIBZIP)

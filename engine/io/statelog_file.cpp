@@ -1,0 +1,678 @@
+#include "engine/io/statelog_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+#include <zip.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <ios>
+#include <iterator>
+#include <memory>
+#include <ostream>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "engine/io/meta_toml.hpp"
+
+namespace skelarm::io {
+namespace {
+
+namespace fs = std::filesystem;
+using Table = MetaValue::Table;
+using Array = MetaValue::Array;
+
+constexpr char kTime[] = "time";
+constexpr char kMeta[] = "__meta__";
+constexpr char kMetaMember[] = "__meta__.npy";
+constexpr char kSuffix[] = ".npy";
+constexpr std::int64_t kSchemaVersion = 1;
+/// zlib's default level, the one numpy.savez_compressed (Python's zipfile) uses.
+constexpr zip_uint32_t kDeflateLevel = 6;
+/// MS-DOS date of 1980-01-01 (the earliest a zip can say) and time 00:00:00, as numpy writes.
+constexpr zip_uint16_t kDosDate1980 = (0 << 9) | (1 << 5) | 1;
+constexpr zip_uint16_t kDosMidnight = 0;
+/// Unix mode of the members: a regular file, rw-r--r--.
+constexpr zip_uint32_t kMemberMode = 0100644;
+/// Bytes read from a zip member at a time.
+constexpr std::size_t kReadChunk = 64 * 1024;
+/// Link fields of [[skeleton.links]], in the order they are written.
+constexpr const char* kLinkKeys[] = {"length", "m", "i", "rgx", "rgy", "qmin", "qmax"};
+
+// ---------------------------------------------------------------------------------------------
+// Zip archives in memory (libzip)
+
+using Member = NpzMember;
+
+struct ZipDiscard {
+  void operator()(zip_t* z) const { zip_discard(z); }
+};
+struct ZipFileClose {
+  void operator()(zip_file_t* f) const { zip_fclose(f); }
+};
+struct ZipSourceFree {
+  void operator()(zip_source_t* s) const { zip_source_free(s); }
+};
+
+/// The message of a zip_error_t, which is then released.
+std::string take_message(zip_error_t& err) {
+  std::string msg = zip_error_strerror(&err);
+  zip_error_fini(&err);
+  return msg;
+}
+
+[[noreturn]] void zip_write_failure(const std::string& what) {
+  throw std::runtime_error("write_state_log: libzip failed to build the archive: " + what);
+}
+
+std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
+  zip_error_t err;
+  zip_error_init(&err);
+  std::unique_ptr<zip_source_t, ZipSourceFree> buffer(
+      zip_source_buffer_create(nullptr, 0, 0, &err));
+  if (!buffer) zip_write_failure(take_message(err));
+  zip_t* raw = zip_open_from_source(buffer.get(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  if (!raw) zip_write_failure(take_message(err));
+  zip_error_fini(&err);
+  // The archive now owns one reference; keep ours so the buffer survives zip_close.
+  zip_source_keep(buffer.get());
+  std::unique_ptr<zip_t, ZipDiscard> archive(raw);
+
+  for (const Member& m : members) {
+    zip_source_t* data = zip_source_buffer(raw, m.bytes.data(), m.bytes.size(), 0);
+    if (!data) zip_write_failure(zip_strerror(raw));
+    const zip_int64_t index = zip_file_add(raw, m.name.c_str(), data, ZIP_FL_ENC_UTF_8);
+    if (index < 0) {
+      zip_source_free(data);
+      zip_write_failure(m.name + ": " + zip_strerror(raw));
+    }
+    const auto i = static_cast<zip_uint64_t>(index);
+    if (zip_set_file_compression(raw, i, ZIP_CM_DEFLATE, kDeflateLevel) != 0 ||
+        zip_file_set_dostime(raw, i, kDosMidnight, kDosDate1980, 0) != 0 ||
+        zip_file_set_external_attributes(raw, i, 0, ZIP_OPSYS_UNIX, kMemberMode << 16) != 0)
+      zip_write_failure(m.name + ": " + zip_strerror(raw));
+  }
+  if (zip_close(raw) != 0) zip_write_failure(zip_strerror(raw));
+  (void)archive.release();  // zip_close freed it
+
+  zip_stat_t st;
+  zip_stat_init(&st);
+  if (zip_source_stat(buffer.get(), &st) != 0 || !(st.valid & ZIP_STAT_SIZE) ||
+      zip_source_open(buffer.get()) != 0)
+    zip_write_failure(zip_error_strerror(zip_source_error(buffer.get())));
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(st.size));
+  const zip_int64_t got = zip_source_read(buffer.get(), out.data(), out.size());
+  zip_source_close(buffer.get());
+  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
+    zip_write_failure("short read of the finished archive");
+  return out;
+}
+
+std::vector<Member> unzip_members(std::span<const std::uint8_t> bytes, const std::string& name) {
+  if (bytes.empty()) throw LogFormatError(name, "", "empty file, not a zip archive");
+  zip_error_t err;
+  zip_error_init(&err);
+  std::unique_ptr<zip_source_t, ZipSourceFree> source(
+      zip_source_buffer_create(bytes.data(), bytes.size(), 0, &err));
+  if (!source) throw LogFormatError(name, "", "cannot read the archive: " + take_message(err));
+  zip_t* raw = zip_open_from_source(source.get(), ZIP_RDONLY | ZIP_CHECKCONS, &err);
+  if (!raw) {
+    const int code = zip_error_code_zip(&err);
+    const std::string why = " (libzip: " + take_message(err) + ")";
+    switch (code) {
+      case ZIP_ER_NOZIP:
+        throw LogFormatError(name, "", "not a zip archive" + why);
+      case ZIP_ER_EXISTS:
+        throw LogFormatError(name, "", "two members have the same name" + why);
+      case ZIP_ER_INCONS:
+        throw LogFormatError(name, "", "corrupt zip archive" + why);
+      default:
+        throw LogFormatError(name, "", "cannot read the zip archive" + why);
+    }
+  }
+  zip_error_fini(&err);
+  (void)source.release();  // the archive owns it now
+  std::unique_ptr<zip_t, ZipDiscard> archive(raw);
+
+  std::vector<Member> members;
+  const zip_int64_t count = zip_get_num_entries(raw, 0);
+  std::vector<std::uint8_t> chunk(kReadChunk);
+  for (zip_int64_t e = 0; e < count; ++e) {
+    const auto index = static_cast<zip_uint64_t>(e);
+    zip_stat_t st;
+    zip_stat_init(&st);
+    if (zip_stat_index(raw, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) || !st.name ||
+        !(st.valid & ZIP_STAT_SIZE))
+      throw LogFormatError(name, "",
+                           "cannot read zip entry " + std::to_string(e) + ": " + zip_strerror(raw));
+    Member m{st.name, {}};
+    try {
+      (void)utf8_to_utf32(m.name);
+    } catch (const std::invalid_argument& e) {
+      throw LogFormatError(name, "", "member name is not UTF-8 (" + std::string(e.what()) + ")");
+    }
+    std::unique_ptr<zip_file_t, ZipFileClose> file(zip_fopen_index(raw, index, 0));
+    if (!file)
+      throw LogFormatError(name, m.name, std::string("cannot open member: ") + zip_strerror(raw));
+    m.bytes.reserve(static_cast<std::size_t>(std::min<zip_uint64_t>(st.size, 1u << 24)));
+    for (;;) {
+      const zip_int64_t got = zip_fread(file.get(), chunk.data(), chunk.size());
+      if (got < 0)
+        throw LogFormatError(
+            name, m.name,
+            std::string("corrupt member (libzip: ") + zip_file_strerror(file.get()) + ")");
+      if (got == 0) break;
+      if (static_cast<zip_uint64_t>(got) > st.size - m.bytes.size())
+        throw LogFormatError(name, m.name, "corrupt member: more data than its zip entry says");
+      m.bytes.insert(m.bytes.end(), chunk.begin(), chunk.begin() + got);
+    }
+    if (m.bytes.size() != st.size)
+      throw LogFormatError(name, m.name,
+                           "truncated member: " + std::to_string(m.bytes.size()) + " of " +
+                               std::to_string(st.size) + " bytes");
+    members.push_back(std::move(m));
+  }
+  return members;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Atomic file output
+
+[[noreturn]] void write_failure(const fs::path& path, int error) {
+  throw fs::filesystem_error("cannot write state log", path,
+                             std::error_code(error, std::generic_category()));
+}
+
+/// Write `bytes` to a new temporary file beside `path`, flush it to disk and rename it over
+/// `path`; on any failure the temporary file is removed and `path` is untouched.
+void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  if (!path.has_filename()) write_failure(path, EISDIR);
+  static std::atomic<unsigned long> counter{0};
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  fs::path tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    // A hidden name beside the target: ".run.sklog.npz.tmp-<pid>-<n>".
+    std::string name(1, '.');
+    name.append(path.filename().string());
+    name.append(".tmp-");
+    name.append(std::to_string(::getpid()));
+    name.push_back('-');
+    name.append(std::to_string(counter++));
+    tmp = dir / name;
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0) write_failure(path, errno);
+  auto fail = [&](int error) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    write_failure(path, error);
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail(n < 0 ? errno : EIO);
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail(errno);
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    write_failure(path, error);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    write_failure(path, error);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Metadata: StateLog → tree
+
+bool is_section(const MetaValue& v) {
+  return v.is_table() || (v.is_array() && !v.array().empty() &&
+                          std::all_of(v.array().begin(), v.array().end(),
+                                      [](const MetaValue& e) { return e.is_table(); }));
+}
+
+/// Adds `extra` into `target`: tables that exist on both sides merge; a new plain key goes before
+/// the first sub-table of `target` (so it stays under the table's header), a new table at the end.
+void merge_into(Table& target, const Table& extra, const std::string& where) {
+  for (const auto& entry : extra) {
+    const std::string& key = entry.first;
+    const MetaValue& value = entry.second;
+    const std::string path = where.empty() ? key : where + "." + key;
+    auto it =
+        std::find_if(target.begin(), target.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it != target.end()) {
+      if (!it->second.is_table() || !value.is_table())
+        throw std::invalid_argument("StateLog::unknown: '" + path +
+                                    "' collides with metadata the writer sets");
+      merge_into(it->second.table(), value.table(), path);
+    } else if (is_section(value)) {
+      target.emplace_back(key, value);
+    } else {
+      const auto first_section = std::find_if(target.begin(), target.end(),
+                                              [](const auto& kv) { return is_section(kv.second); });
+      target.insert(first_section, {key, value});
+    }
+  }
+}
+
+MetaValue string_array(const std::vector<std::string>& items) {
+  Array a;
+  for (const std::string& s : items)
+    a.emplace_back(s);
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Metadata: tree → StateLog
+
+const char* kind_of(const MetaValue& v) {
+  switch (v.value.index()) {
+    case 0:
+      return "a boolean";
+    case 1:
+      return "an integer";
+    case 2:
+      return "a float";
+    case 3:
+      return "a string";
+    case 4:
+      return "an array";
+    default:
+      return "a table";
+  }
+}
+
+/// Reads the metadata tree, throwing LogFormatError("<file>: __meta__.npy: <path>: …").
+class MetaReader {
+ public:
+  explicit MetaReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw LogFormatError(file_, kMetaMember, path.empty() ? what : path + ": " + what);
+  }
+  double number(const MetaValue& v, const std::string& path) const {
+    if (const auto* i = std::get_if<std::int64_t>(&v.value)) return static_cast<double>(*i);
+    if (const auto* d = std::get_if<double>(&v.value)) return *d;
+    fail(path, std::string("expected a number, got ") + kind_of(v));
+  }
+  const std::string& string(const MetaValue& v, const std::string& path) const {
+    if (const auto* s = std::get_if<std::string>(&v.value)) return *s;
+    fail(path, std::string("expected a string, got ") + kind_of(v));
+  }
+  const Table& table(const MetaValue& v, const std::string& path) const {
+    if (v.is_table()) return v.table();
+    fail(path, std::string("expected a table, got ") + kind_of(v));
+  }
+  std::vector<std::string> strings(const MetaValue& v, const std::string& path) const {
+    if (!v.is_array()) fail(path, std::string("expected an array of strings, got ") + kind_of(v));
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < v.array().size(); ++i)
+      out.push_back(string(v.array()[i], path + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+ private:
+  std::string file_;
+};
+
+/// The description of a channel read from [channels.<name>].
+struct Description {
+  std::string unit, label;
+  std::vector<std::string> columns;
+  bool used{false};
+};
+
+/// gravity = [extra.run] grav_vec when it is two finite numbers, else zero.
+Eigen::Vector2d run_gravity(const MetaValue& extra) {
+  const MetaValue* run = extra.find("run");
+  const MetaValue* g = run ? run->find("grav_vec") : nullptr;
+  if (!g || !g->is_array() || g->array().size() != 2) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d out;
+  for (int k = 0; k < 2; ++k) {
+    const MetaValue& e = g->array()[static_cast<std::size_t>(k)];
+    if (const auto* i = std::get_if<std::int64_t>(&e.value)) {
+      out[k] = static_cast<double>(*i);
+    } else if (const auto* d = std::get_if<double>(&e.value); d && std::isfinite(*d)) {
+      out[k] = *d;
+    } else {
+      return Eigen::Vector2d::Zero();
+    }
+  }
+  return out;
+}
+
+ArmModel read_skeleton(const MetaReader& r, const Table& skeleton, const Eigen::Vector2d& gravity,
+                       Table& unknown) {
+  double base_length = 0.0;
+  std::vector<Link> links;
+  bool have_links = false;
+  for (const auto& [key, value] : skeleton) {
+    if (key == "base_length") {
+      base_length = r.number(value, "skeleton.base_length");
+    } else if (key == "links") {
+      have_links = true;
+      if (!value.is_array())
+        r.fail("skeleton.links", std::string("expected an array of tables, got ") + kind_of(value));
+      for (std::size_t i = 0; i < value.array().size(); ++i) {
+        const std::string path = "skeleton.links[" + std::to_string(i) + "]";
+        const Table& t = r.table(value.array()[i], path);
+        for (const auto& entry : t) {
+          const std::string& k = entry.first;
+          if (std::find_if(std::begin(kLinkKeys), std::end(kLinkKeys),
+                           [&](const char* known) { return k == known; }) == std::end(kLinkKeys))
+            r.fail(path + "." + k,
+                   "unknown key; expected one of length, m, i, rgx, rgy, qmin, qmax");
+        }
+        double f[7];
+        for (int k = 0; k < 7; ++k) {
+          const MetaValue* v = value.array()[i].find(kLinkKeys[k]);
+          if (!v) r.fail(path + "." + kLinkKeys[k], "missing required key");
+          f[k] = r.number(*v, path + "." + kLinkKeys[k]);
+        }
+        links.push_back(Link{f[0], f[1], f[2], {f[3], f[4]}, f[5], f[6]});
+      }
+    } else {
+      unknown.emplace_back(key, value);
+    }
+  }
+  if (!have_links) r.fail("skeleton", "missing required key 'links'");
+  try {
+    return ArmModel(base_length, std::move(links), gravity);
+  } catch (const std::invalid_argument& e) {
+    r.fail("skeleton", e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members) {
+  return zip_members(members);
+}
+
+std::vector<NpzMember> read_npz(std::span<const std::uint8_t> bytes, const std::string& name) {
+  return unzip_members(bytes, name);
+}
+
+MetaValue state_log_meta(const StateLog& log, const std::string& created_at) {
+  if (!log.extra.is_table()) throw std::invalid_argument("StateLog::extra must be a table");
+  if (!log.unknown.is_table()) throw std::invalid_argument("StateLog::unknown must be a table");
+  MetaValue root;
+  root["schema_version"] = MetaValue(kSchemaVersion);
+  root["created_at"] = created_at;
+  root["producer"] = log.producer;
+  if (log.arm) {
+    MetaValue& skeleton = root["skeleton"];
+    skeleton["base_length"] = log.arm->base_length();
+    Array links;
+    for (const Link& l : log.arm->links()) {
+      links.push_back(Table{{"length", l.length},
+                            {"m", l.mass},
+                            {"i", l.inertia},
+                            {"rgx", l.com.x()},
+                            {"rgy", l.com.y()},
+                            {"qmin", l.q_min},
+                            {"qmax", l.q_max}});
+    }
+    skeleton["links"] = std::move(links);
+  }
+  Table channels;
+  for (const ChannelInfo& c : log.channels()) {
+    if (c.unit.empty() && c.label.empty() && c.columns.empty()) continue;
+    channels.emplace_back(
+        c.name, Table{{"unit", c.unit}, {"label", c.label}, {"columns", string_array(c.columns)}});
+  }
+  if (!channels.empty()) root["channels"] = std::move(channels);
+  if (!log.extra.table().empty()) root["extra"] = log.extra;
+  merge_into(root.table(), log.unknown.table(), "");
+  return root;
+}
+
+std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log) {
+  const std::size_t frames = log.frames();
+  std::vector<Member> members;
+  members.push_back({std::string(kTime) + kSuffix, encode_npy(log.time(), std::vector{frames})});
+  for (std::size_t c = 0; c < log.channels().size(); ++c) {
+    const ChannelInfo& info = log.channels()[c];
+    const auto index = static_cast<int>(c);
+    try {
+      (void)utf8_to_utf32(info.name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("write_state_log: channel name is not UTF-8 (" +
+                                  std::string(e.what()) + ")");
+    }
+    const auto width = static_cast<std::size_t>(std::max(info.width, 1));
+    if (log.raw(index).size() != frames * width)
+      throw std::invalid_argument("write_state_log: channel '" + info.name + "' has " +
+                                  std::to_string(log.raw(index).size()) + " values, expected " +
+                                  std::to_string(frames * width) + " (" + std::to_string(frames) +
+                                  " frames x " + std::to_string(width) + ")");
+    const std::vector<std::size_t> shape =
+        info.width == 0 ? std::vector{frames} : std::vector{frames, width};
+    members.push_back({info.name + kSuffix, encode_npy(log.raw(index), shape)});
+  }
+  const std::string created_at = log.created_at.empty() ? utc_timestamp_now() : log.created_at;
+  members.push_back(
+      {kMetaMember, encode_npy_string(meta_to_toml(state_log_meta(log, created_at)))});
+  return zip_members(members);
+}
+
+void write_state_log(const StateLog& log, const std::filesystem::path& path) {
+  const std::vector<std::uint8_t> bytes = write_state_log_bytes(log);
+  write_file_atomically(path, bytes);
+}
+
+void write_state_log(const StateLog& log, std::ostream& out) {
+  const std::vector<std::uint8_t> bytes = write_state_log_bytes(log);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::ios_base::failure("write_state_log: the output stream failed");
+}
+
+StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string name) {
+  const std::vector<Member> members = unzip_members(bytes, name);
+
+  // Which member is which: time, metadata, channels (in archive order).
+  const Member* time_member = nullptr;
+  const Member* meta_member = nullptr;
+  std::vector<std::pair<std::string, const Member*>> channel_members;
+  std::string listing;
+  std::set<std::string> seen;
+  for (const Member& m : members) {
+    listing += (listing.empty() ? "" : ", ") + m.name;
+    const std::size_t suffix = std::strlen(kSuffix);
+    if (m.name.size() <= suffix || m.name.compare(m.name.size() - suffix, suffix, kSuffix) != 0)
+      throw LogFormatError(name, m.name,
+                           "unexpected member (a StateLog holds only NAME.npy arrays)");
+    const std::string stem = m.name.substr(0, m.name.size() - suffix);
+    if (!seen.insert(m.name).second) throw LogFormatError(name, m.name, "duplicate member");
+    if (stem == kTime) {
+      time_member = &m;
+    } else if (stem == kMeta) {
+      meta_member = &m;
+    } else {
+      channel_members.emplace_back(stem, &m);
+    }
+  }
+  if (listing.empty()) listing = "none";
+  if (!time_member)
+    throw LogFormatError(name, "", "missing member time.npy (members: " + listing + ")");
+  if (!meta_member)
+    throw LogFormatError(name, "", "missing member __meta__.npy (members: " + listing + ")");
+
+  const std::string time_name = time_member->name;
+  NpyArray time = decode_npy(time_member->bytes, name, time_name);
+  if (time.shape.size() != 1)
+    throw LogFormatError(name, time_name,
+                         "expected shape (N,), got " + shape_to_string(time.shape));
+  const std::size_t frames = time.shape[0];
+
+  // Metadata.
+  const std::string text = decode_npy_string(meta_member->bytes, name, kMetaMember);
+  MetaValue meta;
+  try {
+    meta = meta_from_toml(text, kMetaMember);
+  } catch (const InputError& e) {
+    throw LogFormatError(name, kMetaMember,
+                         "TOML syntax error at line " + std::to_string(e.line()) + ", column " +
+                             std::to_string(e.column()) + ": " + e.message());
+  }
+  const MetaReader r(name);
+  StateLog log;
+  Table& unknown = log.unknown.table();
+  std::vector<std::pair<std::string, Description>> descriptions;
+  const MetaValue* skeleton = nullptr;
+  std::size_t skeleton_at = 0;  // where [skeleton]'s unknown keys go among `unknown`
+  bool have_version = false;
+  if (const MetaValue* extra = meta.find("extra")) {
+    r.table(*extra, "extra");
+    log.extra = *extra;
+  }
+  for (const auto& [key, value] : meta.table()) {
+    if (key == "schema_version") {
+      const auto* v = std::get_if<std::int64_t>(&value.value);
+      if (!v) r.fail(key, std::string("expected the integer 1, got ") + kind_of(value));
+      if (*v != kSchemaVersion)
+        r.fail(key, "unsupported version " + std::to_string(*v) + " (this program reads 1)");
+      have_version = true;
+    } else if (key == "created_at") {
+      log.created_at = r.string(value, key);
+    } else if (key == "producer") {
+      log.producer = r.string(value, key);
+    } else if (key == "skeleton") {
+      r.table(value, key);
+      skeleton = &value;
+      skeleton_at = unknown.size();
+    } else if (key == "channels") {
+      Table unknown_channels;
+      for (const auto& [channel, d] : r.table(value, key)) {
+        const std::string path = "channels." + channel;
+        if (channel == kTime || channel == kMeta) {
+          // Not channels of a StateLog: kept as they are.
+          unknown_channels.emplace_back(channel, d);
+          continue;
+        }
+        Description desc;
+        Table unknown_keys;
+        for (const auto& [k, v] : r.table(d, path)) {
+          if (k == "unit") {
+            desc.unit = r.string(v, path + ".unit");
+          } else if (k == "label") {
+            desc.label = r.string(v, path + ".label");
+          } else if (k == "columns") {
+            desc.columns = r.strings(v, path + ".columns");
+          } else {
+            unknown_keys.emplace_back(k, v);
+          }
+        }
+        descriptions.emplace_back(channel, std::move(desc));
+        if (!unknown_keys.empty()) unknown_channels.emplace_back(channel, std::move(unknown_keys));
+      }
+      if (!unknown_channels.empty()) unknown.emplace_back(key, std::move(unknown_channels));
+    } else if (key != "extra") {
+      unknown.emplace_back(key, value);
+    }
+  }
+  if (!have_version) r.fail("schema_version", "missing required key (expected 1)");
+  if (skeleton) {
+    Table unknown_keys;
+    const Table& t = skeleton->table();
+    const bool describes_arm = skeleton->find("links") || skeleton->find("base_length");
+    if (describes_arm) {
+      log.arm = read_skeleton(r, t, run_gravity(log.extra), unknown_keys);
+    } else {
+      unknown_keys = t;
+    }
+    if (!unknown_keys.empty())
+      unknown.insert(unknown.begin() + static_cast<std::ptrdiff_t>(skeleton_at),
+                     {"skeleton", MetaValue(std::move(unknown_keys))});
+  }
+
+  // Channels.
+  std::vector<std::vector<double>> data;
+  for (const auto& [channel, member] : channel_members) {
+    NpyArray a = decode_npy(member->bytes, name, member->name);
+    int width = 0;
+    if (a.shape.size() == 2) {
+      if (a.shape[1] == 0 || a.shape[1] > static_cast<std::size_t>(INT_MAX))
+        throw LogFormatError(
+            name, member->name,
+            "shape " + shape_to_string(a.shape) + " has an unusable number of columns");
+      width = static_cast<int>(a.shape[1]);
+    } else if (a.shape.size() != 1) {
+      throw LogFormatError(name, member->name,
+                           "expected shape (N,) or (N, k), got " + shape_to_string(a.shape));
+    }
+    if (a.shape[0] != frames)
+      throw LogFormatError(name, member->name,
+                           std::to_string(a.shape[0]) + " rows but " + time_name + " has " +
+                               std::to_string(frames) + " frames");
+    ChannelInfo info{channel, width, "", "", {}};
+    for (auto& [described, d] : descriptions) {
+      if (described != channel) continue;
+      info.unit = d.unit;
+      info.label = d.label;
+      info.columns = d.columns;
+      d.used = true;
+    }
+    try {
+      log.add_channel(std::move(info));
+    } catch (const std::invalid_argument& e) {
+      throw LogFormatError(name, member->name, e.what());
+    }
+    data.push_back(std::move(a.data));
+  }
+  for (const auto& [described, d] : descriptions) {
+    if (!d.used)
+      r.fail("channels." + described,
+             "describes a channel the archive does not have (no member " + described + ".npy)");
+  }
+  log.set_time(std::move(time.data));
+  for (std::size_t c = 0; c < data.size(); ++c)
+    log.set_raw(static_cast<int>(c), std::move(data[c]));
+  return log;
+}
+
+StateLog read_state_log(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw LogFormatError(name, "", "is a directory, not a StateLog file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LogFormatError(name, "", std::string("cannot open: ") + std::strerror(errno));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
+  if (in.bad()) throw LogFormatError(name, "", "read error");
+  return read_state_log_bytes(bytes, name);
+}
+
+std::string utc_timestamp_now() {
+  using namespace std::chrono;
+  const auto us = duration_cast<microseconds>(system_clock::now().time_since_epoch()).count();
+  const std::time_t secs = static_cast<std::time_t>(us / 1000000);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%06lld+00:00", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<long long>(us % 1000000));
+  return buf;
+}
+
+}  // namespace skelarm::io
