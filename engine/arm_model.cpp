@@ -35,13 +35,15 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
     require(std::isfinite(l.length) && l.length > 0, i, "length", l.length, "> 0");
     require(std::isfinite(l.mass) && l.mass >= 0, i, "mass", l.mass, ">= 0");
     require(std::isfinite(l.inertia) && l.inertia >= 0, i, "inertia", l.inertia, ">= 0");
-    require(l.com.allFinite(), i, "com", l.com.x() + l.com.y(), "finite");
+    if (!l.com.allFinite())
+      throw std::invalid_argument("link " + std::to_string(i + 1) + ": com must be finite, got [" +
+                                  full(l.com.x()) + ", " + full(l.com.y()) + "]");
     require(!std::isnan(l.q_min), i, "q_min", l.q_min, "a number");
     require(!std::isnan(l.q_max), i, "q_max", l.q_max, "a number");
     if (!(l.q_min <= l.q_max))
       throw std::invalid_argument("link " + std::to_string(i + 1) +
-                                  ": limits must satisfy min <= max, got [" + full(l.q_min) +
-                                  ", " + full(l.q_max) + "]");
+                                  ": limits must satisfy min <= max, got [" + full(l.q_min) + ", " +
+                                  full(l.q_max) + "]");
     q_min_[i] = l.q_min;
     q_max_[i] = l.q_max;
   }
@@ -49,7 +51,8 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
 
 double ArmModel::reach() const {
   double r = 0;
-  for (const Link& l : links_) r += l.length;
+  for (const Link& l : links_)
+    r += l.length;
   return r;
 }
 
@@ -71,8 +74,7 @@ ArmModel ArmModel::scaled(double mass_scale, double inertia_scale) const {
 }
 
 bool ArmModel::operator==(const ArmModel& other) const {
-  return base_length_ == other.base_length_ && links_ == other.links_ &&
-         gravity_ == other.gravity_;
+  return base_length_ == other.base_length_ && links_ == other.links_ && gravity_ == other.gravity_;
 }
 
 std::string to_string(const ArmModel& model) {
@@ -83,8 +85,8 @@ std::string to_string(const ArmModel& model) {
   for (int i = 0; i < model.dof(); ++i) {
     const Link& l = model.link(i);
     os << (i ? ", " : "") << "{length=" << l.length << ", mass=" << l.mass
-       << ", inertia=" << l.inertia << ", com=[" << l.com.x() << ", " << l.com.y()
-       << "], limits=[" << l.q_min << ", " << l.q_max << "]}";
+       << ", inertia=" << l.inertia << ", com=[" << l.com.x() << ", " << l.com.y() << "], limits=["
+       << l.q_min << ", " << l.q_max << "]}";
   }
   os << "]}";
   return os.str();

@@ -28,13 +28,18 @@ struct Workspace {
 
   Kinematics kin;
   Eigen::MatrixXd mass_matrix;      ///< H(q), n×n (filled by mass_matrix())
-  Eigen::LLT<Eigen::MatrixXd> llt;  ///< factorisation of H used by forward dynamics
+  /// Spare factorisation scratch for callers. Forward dynamics no longer fills it: it factors H
+  /// into `mass_matrix_factor` (Eigen's dynamic-size LLT took ~60% of its time at n <= 7).
+  Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::VectorXd bias;             ///< b(q, q̇) (filled by bias())
   Eigen::VectorXd rhs;              ///< τ − b
   Eigen::VectorXd zeros;            ///< n zeros
   Eigen::VectorXd composite_mass;   ///< CRBA: mass of links i..n−1
   Eigen::Matrix2Xd composite_moment;  ///< CRBA: Σ m_k (c_k − p_i) over k ≥ i
   Eigen::VectorXd composite_inertia;  ///< CRBA: Σ m_k |c_k − p_i|² + I_k over k ≥ i
+  /// Lower Cholesky factor L of H = L Lᵀ (lower triangle only), filled by forward dynamics and
+  /// kinetic_energy_rate; meaningful when they succeeded.
+  Eigen::MatrixXd mass_matrix_factor;
 };
 
 /// τ = ID(q, q̇, q̈) by recursive Newton–Euler, with the model's gravity and external forces.
@@ -48,6 +53,11 @@ void mass_matrix(const ArmModel& model, Workspace& ws, const VecRef& q);
 /// b(q, q̇) = ID(q, q̇, 0) into ws.bias: Coriolis/centrifugal + gravity − external forces' torques.
 void bias(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
           std::span<const PointForce> external = {});
+
+/// bias() into ws.bias and mass_matrix() into ws.mass_matrix from one kinematic pass: the same
+/// values as calling both, for about half the kinematics.
+void bias_and_mass_matrix(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
+                          std::span<const PointForce> external = {});
 
 /// q̈ = H⁻¹(τ − b) via Cholesky. Returns false (leaving ddq unchanged) when H is not positive
 /// definite, e.g. a link with zero mass and inertia at the tip. Never throws, never allocates.

@@ -1,11 +1,24 @@
 #include "engine/integrators.hpp"
 
+#include <array>
 #include <boost/numeric/odeint.hpp>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace skelarm {
+namespace {
+
+// Shortest round-trippable text of a value for error messages ("0.004", where std::to_string
+// gives "0.004000" and 17 digits "0.0040000000000000001").
+std::string full(double v) {
+  std::array<char, 32> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), res.ptr);
+}
+
+}  // namespace
 
 int apply_joint_stops(const ArmModel& model, RobotState& state) {
   int clamped = 0;
@@ -37,10 +50,15 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   check_size("initial q", initial.q.size(), n);
   check_size("initial dq", initial.dq.size(), n);
   if (!(duration > 0) || !std::isfinite(duration))
-    throw std::invalid_argument("simulate_robot: duration must be > 0, got " +
-                                std::to_string(duration));
+    throw std::invalid_argument("simulate_robot: duration must be > 0, got " + full(duration));
   if (!(options.dt > 0) || !std::isfinite(options.dt))
-    throw std::invalid_argument("simulate_robot: dt must be > 0, got " + std::to_string(options.dt));
+    throw std::invalid_argument("simulate_robot: dt must be > 0, got " + full(options.dt));
+  // With no step the output grid duration·k/steps would be 0/0.
+  const long steps = std::lround(duration / options.dt);
+  if (steps < 1)
+    throw std::invalid_argument(
+        "simulate_robot: duration / dt must round to at least one step, got duration " +
+        full(duration) + " and dt " + full(options.dt));
   if (!torque) throw std::invalid_argument("simulate_robot: no torque callback given");
 
   using State = std::vector<double>;  // [q; q̇], odeint's default range algebra
@@ -66,7 +84,6 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   State x(static_cast<std::size_t>(2 * n));
   Eigen::Map<Eigen::VectorXd>(x.data(), n) = initial.q;
   Eigen::Map<Eigen::VectorXd>(x.data() + n, n) = initial.dq;
-  const long steps = std::lround(duration / options.dt);
   SimulationResult out;
   out.time.reserve(static_cast<std::size_t>(steps) + 1);
   auto observe = [&](const State& xv, double t) {
@@ -76,9 +93,13 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
     out.dq.emplace_back(xs.tail(n));
   };
   auto dense = odeint::make_dense_output(options.atol, options.rtol, Stepper());
-  // Output at t_k = k·dt for k = 0..round(duration/dt) (times as linspace, not accumulated).
+  // Output at t_k = k·dt for k = 0..round(duration/dt), computed as numpy.linspace does (k times
+  // the step duration/steps, the last one exactly duration), not accumulated.
   std::vector<double> times(static_cast<std::size_t>(steps) + 1);
-  for (long k = 0; k <= steps; ++k) times[static_cast<std::size_t>(k)] = duration * k / steps;
+  const double step = duration / static_cast<double>(steps);
+  for (long k = 0; k < steps; ++k)
+    times[static_cast<std::size_t>(k)] = static_cast<double>(k) * step;
+  times.back() = duration;
   odeint::integrate_times(dense, rhs, x, times.begin(), times.end(), options.dt, observe);
   return out;
 }

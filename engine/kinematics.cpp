@@ -27,9 +27,11 @@ void propagate(const ArmModel& model, Kinematics& kin, const VecRef& q, const Ve
                const VecRef* ddq) {
   const int n = model.dof();
   assert(q.size() == n);
+  assert(dq == nullptr || dq->size() == n);
+  assert(ddq == nullptr || ddq->size() == n);
   double th = 0, w = 0, a = 0;
   Eigen::Vector2d p(model.base_length(), 0.0), v = Eigen::Vector2d::Zero(),
-      acc = Eigen::Vector2d::Zero();
+                                               acc = Eigen::Vector2d::Zero();
   kin.joint_pos.col(0) = p;
   if constexpr (level != Level::position) kin.joint_vel.col(0).setZero();
   if constexpr (level == Level::acceleration) kin.joint_acc.col(0).setZero();
@@ -71,8 +73,7 @@ void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q)
   propagate<Level::position>(model, kin, q, nullptr, nullptr);
 }
 
-void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q,
-                        const VecRef& dq) {
+void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef& dq) {
   propagate<Level::velocity>(model, kin, q, &dq, nullptr);
 }
 
@@ -94,13 +95,15 @@ Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q) {
 void endpoint_jacobian(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian) {
   const Eigen::Index n = kin.theta.size();
   const Eigen::Vector2d tip = kin.joint_pos.col(n);
-  for (Eigen::Index i = 0; i < n; ++i) jacobian.col(i) = perp(tip - kin.joint_pos.col(i));
+  for (Eigen::Index i = 0; i < n; ++i)
+    jacobian.col(i) = perp(tip - kin.joint_pos.col(i));
 }
 
 void endpoint_jacobian_dot(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian_dot) {
   const Eigen::Index n = kin.theta.size();
   const Eigen::Vector2d tip_vel = kin.joint_vel.col(n);
-  for (Eigen::Index i = 0; i < n; ++i) jacobian_dot.col(i) = perp(tip_vel - kin.joint_vel.col(i));
+  for (Eigen::Index i = 0; i < n; ++i)
+    jacobian_dot.col(i) = perp(tip_vel - kin.joint_vel.col(i));
 }
 
 }  // namespace skelarm

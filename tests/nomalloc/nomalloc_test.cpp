@@ -1,1 +1,261 @@
+// The step loop allocates nothing: forward and inverse dynamics, the mass matrix and the
+// semi-implicit Euler step run on workspaces sized beforehand, with no heap allocation at all.
+//
+// This executable compiles the engine sources with EIGEN_RUNTIME_NO_MALLOC, and the tests wrap
+// the calls in Eigen::internal::set_is_malloc_allowed(false) as Eigen intends. Be aware that
+// Eigen's check is an eigen_assert: in a build with NDEBUG (Release) it compiles to nothing, so
+// on its own it proves nothing there. The real evidence is the counting allocator below, which
+// replaces malloc and friends for this whole executable (glibc only, not under ASan) and counts
+// every heap allocation — Eigen's, the standard library's, operator new's — and separately those
+// made while Eigen's flag forbids them. The first test shows that the counter sees allocations,
+// including those made on Eigen's own allocation path.
+
+#include <Eigen/Core>
+#include <array>
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <cerrno>
+#include <cstddef>
+#include <cstdlib>
+#include <vector>
+
+#include "engine/arm_model.hpp"
+#include "engine/dynamics.hpp"
+#include "engine/integrators.hpp"
+#include "engine/kinematics.hpp"
+
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#error "the no-allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"
+#endif
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define SKELARM_COUNTING_MALLOC 1
+#else
+#define SKELARM_COUNTING_MALLOC 0
+#endif
+
+namespace {
+
+std::atomic<long> g_allocations{0};  // every allocation since start-up
+std::atomic<long> g_forbidden{0};    // those made while Eigen's flag said no
+
+[[maybe_unused]] void note_allocation() {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (!Eigen::internal::is_malloc_allowed()) g_forbidden.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+#if SKELARM_COUNTING_MALLOC
+// glibc's own entry points, which its public malloc family forwards to.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) noexcept {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_realloc(ptr, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  note_allocation();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
+#endif
+
+namespace {
+
+/// Counts the allocations made during its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() : start_(g_allocations.load()), forbidden_start_(g_forbidden.load()) {}
+  long allocations() const { return g_allocations.load() - start_; }
+  long forbidden() const { return g_forbidden.load() - forbidden_start_; }
+
+ private:
+  long start_, forbidden_start_;
+};
+
+/// Forbids Eigen allocations (Eigen asserts in builds without NDEBUG) and counts all of them.
+class NoMallocScope {
+ public:
+  NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
+  NoMallocScope(const NoMallocScope&) = delete;
+  NoMallocScope& operator=(const NoMallocScope&) = delete;
+  long allocations() const { return counter_.allocations(); }
+
+ private:
+  AllocationCounter counter_;
+};
+
+// Keeps results observable so the optimiser cannot drop the calls under test.
+template <class T>
+void keep(const T& value) {
+  asm volatile("" : : "g"(&value) : "memory");
+}
+
+skelarm::ArmModel test_arm(int n, bool limits, const Eigen::Vector2d& gravity) {
+  std::vector<skelarm::Link> links;
+  for (int i = 0; i < n; ++i) {
+    skelarm::Link l;
+    l.length = 0.3 + 0.1 * i;
+    l.mass = 1.0 + 0.2 * i;
+    l.inertia = 0.01 * (i + 1);
+    l.com = {0.4 * l.length, 0.01 * (i % 3)};
+    if (limits) {
+      l.q_min = -0.5;
+      l.q_max = 0.5;
+    }
+    links.push_back(l);
+  }
+  return skelarm::ArmModel(0.05, std::move(links), gravity);
+}
+
+}  // namespace
+
+TEST_CASE("the allocation counter sees allocations", "[nomalloc]") {
+  if (!SKELARM_COUNTING_MALLOC) {
+    WARN("counting allocator unavailable (not glibc, or under ASan): only Eigen's check is used");
+    return;
+  }
+#ifdef NDEBUG
+  WARN(
+      "NDEBUG is defined: Eigen's own malloc assertion is compiled out; the counting allocator "
+      "is what detects allocations here");
+#endif
+  static Eigen::VectorXd sink;  // escapes, so the allocation cannot be elided
+  long plain = 0, eigen_path = 0, workspace = 0, forbidden = 0;
+  {
+    AllocationCounter c;
+    void* p = std::malloc(64);
+    keep(p);
+    std::free(p);
+    plain = c.allocations();
+  }
+  {
+    AllocationCounter c;
+    sink = Eigen::VectorXd::Ones(17);  // Eigen's aligned_malloc path
+    eigen_path = c.allocations();
+  }
+  {
+    AllocationCounter c;
+    const skelarm::ArmModel arm = test_arm(4, false, Eigen::Vector2d::Zero());
+    skelarm::StepWorkspace ws(arm);
+    keep(ws);
+    workspace = c.allocations();
+  }
+  {
+    // With Eigen's flag down, an allocation that bypasses Eigen is still seen as forbidden.
+    AllocationCounter c;
+    Eigen::internal::set_is_malloc_allowed(false);
+    void* p = std::malloc(32);
+    keep(p);
+    Eigen::internal::set_is_malloc_allowed(true);
+    std::free(p);
+    forbidden = c.forbidden();
+  }
+  CHECK(plain == 1);
+  CHECK(eigen_path >= 1);
+  CHECK(workspace >= 10);  // the model's vectors and every workspace buffer
+  CHECK(forbidden == 1);
+}
+
+TEST_CASE("dynamics allocate nothing once the workspace exists", "[nomalloc]") {
+  for (int n : {1, 2, 4, 7}) {
+    for (const Eigen::Vector2d& g : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.0, -9.81)}) {
+      const skelarm::ArmModel arm = test_arm(n, false, g);
+      skelarm::Workspace ws(arm);
+      const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -0.4, 0.7);
+      const Eigen::VectorXd dq = Eigen::VectorXd::LinSpaced(n, 1.0, -0.5);
+      const Eigen::VectorXd ddq = Eigen::VectorXd::LinSpaced(n, -2.0, 3.0);
+      Eigen::VectorXd tau = Eigen::VectorXd::Zero(n), out = Eigen::VectorXd::Zero(n);
+      Eigen::Matrix2Xd jac(2, n), jac_dot(2, n);
+      const std::array<skelarm::PointForce, 2> forces{
+          skelarm::endpoint_force(arm, {1.0, -2.0}),
+          skelarm::PointForce{0, {0.1, 0.02}, {-0.5, 0.3}}};
+      double energy = 0;
+      bool ok = true;
+      long allocations = -1;
+      {
+        NoMallocScope scope;
+        skelarm::inverse_dynamics(arm, ws, q, dq, ddq, {}, tau);
+        skelarm::inverse_dynamics(arm, ws, q, dq, ddq, forces, tau);
+        skelarm::mass_matrix(arm, ws, q);
+        skelarm::bias(arm, ws, q, dq);
+        skelarm::bias(arm, ws, q, dq, forces);
+        ok = skelarm::try_forward_dynamics(arm, ws, q, dq, tau, {}, out) && ok;
+        ok = skelarm::try_forward_dynamics(arm, ws, q, dq, tau, forces, out) && ok;
+        skelarm::forward_dynamics(arm, ws, q, dq, tau, forces, out);
+        energy += skelarm::kinetic_energy(arm, ws, q, dq);
+        energy += skelarm::kinetic_energy_rate(arm, ws, q, dq, tau);
+        skelarm::forward_kinematics(arm, ws.kin, q, dq, ddq);
+        skelarm::endpoint_jacobian(ws.kin, jac);
+        skelarm::endpoint_jacobian_dot(ws.kin, jac_dot);
+        keep(out);
+        keep(jac);
+        keep(jac_dot);
+        keep(energy);
+        allocations = scope.allocations();
+      }
+      INFO("n = " << n << ", gravity " << g.y());
+      REQUIRE(ok);
+      REQUIRE(allocations == 0);
+      // The calls really computed something (the forward dynamics of ID(q̈) with the forces).
+      REQUIRE(out.isApprox(ddq, 1e-9));
+    }
+  }
+}
+
+TEST_CASE("the semi-implicit Euler step allocates nothing", "[nomalloc]") {
+  for (int n : {2, 4, 7}) {
+    const skelarm::ArmModel arm = test_arm(n, true, Eigen::Vector2d(0.0, -9.81));
+    skelarm::StepWorkspace ws(arm);
+    skelarm::RobotState state{Eigen::VectorXd::Constant(n, 0.45),
+                              Eigen::VectorXd::Constant(n, 2.0)};
+    const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 0.5);
+    const std::array<skelarm::PointForce, 1> push{skelarm::endpoint_force(arm, {2.0, 1.0})};
+    int failures = 0;
+    long allocations = -1;
+    {
+      NoMallocScope scope;
+      for (int k = 0; k < 50; ++k) {
+        // Alternate with and without the force; the 0.45 start hits the 0.5 stops.
+        const bool pushed = k % 2 == 0;
+        const std::span<const skelarm::PointForce> external =
+            pushed ? std::span<const skelarm::PointForce>(push)
+                   : std::span<const skelarm::PointForce>();
+        if (!skelarm::semi_implicit_euler_step(arm, ws, state, tau, 1e-3, true, external))
+          ++failures;
+        if (!skelarm::semi_implicit_euler_step(arm, ws, state, tau, 1e-3, false)) ++failures;
+      }
+      keep(state);
+      allocations = scope.allocations();
+    }
+    INFO("n = " << n);
+    REQUIRE(failures == 0);
+    REQUIRE(allocations == 0);
+    REQUIRE(state.q.allFinite());
+  }
+}
