@@ -103,8 +103,7 @@ void ComputedTorque::control(double t, const RobotState& state, Eigen::Ref<Eigen
   sample_errors(t, state);
   // v = q̈_r + K_d ė + K_p e;  τ = H(q) v + b(q, q̇)
   v_ = ddq_ref_ + kd_.cwiseProduct(de_) + kp_.cwiseProduct(e_);
-  mass_matrix(model_, ws_, state.q);
-  bias(model_, ws_, state.q, state.dq);
+  bias_and_mass_matrix(model_, ws_, state.q, state.dq);
   tau.noalias() = ws_.mass_matrix * v_;
   tau += ws_.bias;
 }

@@ -91,8 +91,7 @@ bool MpcProblem::rollout(const double* u) {
   for (int k = 0; k < N && ok; ++k) {
     const Eigen::Map<const Eigen::VectorXd> tau(u + k * n, n);
     // q̈_k = FD(q_k, q̇_k, τ_k); semi-implicit Euler: q̇_{k+1} = q̇_k + Δt q̈_k, q_{k+1} = q_k + Δt q̇_{k+1}
-    bias(model_, ws_, q_.col(k), dq_.col(k));
-    mass_matrix(model_, ws_, q_.col(k));
+    bias_and_mass_matrix(model_, ws_, q_.col(k), dq_.col(k));
     auto& llt = llt_[static_cast<std::size_t>(k)];
     llt.compute(ws_.mass_matrix);
     if (llt.info() != Eigen::Success) {

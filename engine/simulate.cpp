@@ -1,5 +1,6 @@
 #include "engine/simulate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -107,7 +108,9 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
   };
 
   controller.reset(t, state);
+  const long progress_every = std::max(1L, steps / 100);
   for (long k = 0; k < steps; ++k) {
+    if (options.progress && k % progress_every == 0) options.progress(k, steps);
     if (!frame()) {
       diverge("non-finite torque from " + controller.name());
       return run;
@@ -125,6 +128,7 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
     }
   }
   if (!frame()) diverge("non-finite torque from " + controller.name());
+  if (options.progress) options.progress(steps, steps);
   return run;
 }
 

@@ -2,6 +2,7 @@
 /// @file The fixed-step controlled simulation loop that records a StateLog.
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct ControlledOptions {
   double dt{0.002};            ///< control and integration step (s), > 0
   bool enforce_limits{true};   ///< joint limits are hard stops (clamp angle, zero velocity)
   std::vector<Disturbance> disturbances;
+  /// Called about every 1 % of the steps with (steps done, steps in all); may throw to abort.
+  std::function<void(long, long)> progress;
 };
 
 enum class RunStatus { ok, diverged };

@@ -102,4 +102,30 @@ bool StateLog::operator==(const StateLog& o) const {
          unknown == o.unknown;
 }
 
+StateLog decimate(const StateLog& log, int stride, const std::vector<std::string>& channels) {
+  if (stride < 1) throw std::invalid_argument("decimate: stride must be >= 1, got " + std::to_string(stride));
+  std::vector<int> keep;
+  if (channels.empty()) {
+    for (int c = 0; c < static_cast<int>(log.channels().size()); ++c) keep.push_back(c);
+  } else {
+    for (const std::string& name : channels) keep.push_back(log.index(name));
+  }
+  StateLog out;
+  for (int c : keep) out.add_channel(log.info(c));
+  std::vector<std::size_t> frames;
+  for (std::size_t k = 0; k < log.frames(); k += static_cast<std::size_t>(stride)) frames.push_back(k);
+  if (log.frames() > 0 && frames.back() != log.frames() - 1) frames.push_back(log.frames() - 1);
+  out.reserve(frames.size());
+  for (std::size_t k : frames) {
+    out.begin_frame(log.time()[k]);
+    for (std::size_t i = 0; i < keep.size(); ++i) out.set(static_cast<int>(i), log.at(keep[i], k));
+  }
+  out.arm = log.arm;
+  out.producer = log.producer;
+  out.created_at = log.created_at;
+  out.extra = log.extra;
+  out.unknown = log.unknown;
+  return out;
+}
+
 }  // namespace skelarm

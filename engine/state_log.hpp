@@ -80,4 +80,9 @@ class StateLog {
   std::vector<std::vector<double>> data_;
 };
 
+/// Every `stride`-th frame of `log` (the first always; the last too), keeping only the named
+/// channels (all when `channels` is empty) and the metadata. Throws std::invalid_argument for
+/// stride < 1 or an unknown channel name.
+StateLog decimate(const StateLog& log, int stride, const std::vector<std::string>& channels = {});
+
 }  // namespace skelarm

@@ -14,6 +14,11 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output could not be written (exit code 3).
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Parses option values; every message starts with `context` (the robot file) when it is set,
 /// then the option name: "reach.toml: --q: expected 2 values (one per joint), got 3 (\"1,2,3\")".
 class ValueParser {

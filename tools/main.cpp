@@ -16,6 +16,9 @@
 #include "engine/ik.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
+#include "engine/io/statelog_file.hpp"
+#include "run_command.hpp"
+#include "run_subcommands.hpp"
 
 namespace skelarm::cli {
 namespace {
@@ -119,13 +122,15 @@ int ik_command(const IkArgs& a, const CLI::App& sub) {
 int run(int argc, char** argv) {
   CLI::App app{
       "skelarm: planar N-link robot-arm simulator. Units are SI and radians on the command "
-      "line; degrees only in TOML files.\nWith no arguments, prints `inspect` of the built-in "
-      "2-link arm at its reach start pose (34.4°, 57.3°).",
+      "line; degrees only in TOML files.\nWith no arguments, runs the built-in default scenario "
+      "(scenarios/reach.toml) into ./out/reach/.",
       "skelarm"};
   app.set_version_flag("--version", SKELARM_VERSION);
   app.require_subcommand(0, 1);
   app.footer(
       "Examples:\n"
+      "  skelarm run scenarios/reach.toml --out out/reach\n"
+      "  skelarm batch scenarios/*.toml --jobs 2\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
       "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n"
       "Exit codes: 0 success, 1 finished but failed, 2 bad input or usage, 3 output not written.");
@@ -152,6 +157,8 @@ int run(int argc, char** argv) {
       "Example:\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2 --tau=1,0 --gravity=0,-9.81\n"
       "Negative values: --q=-0.1,0.2 (or --q -0.1,0.2).");
+
+  const std::function<int()> run_chosen = add_run_subcommands(app);
 
   IkArgs ka;
   CLI::App* ik = app.add_subcommand("ik", "One inverse-kinematics solve for the endpoint, as JSON");
@@ -180,18 +187,16 @@ int run(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    const char* help = inspect->parsed() ? "skelarm inspect --help"
-                       : ik->parsed()    ? "skelarm ik --help"
-                                         : "skelarm --help";
+    std::string help = "skelarm --help";
+    for (const CLI::App* sub : app.get_subcommands())
+      if (sub->parsed()) help = "skelarm " + sub->get_name() + " --help";
     throw UsageError(one_line(e.what()) + " (see '" + help + "')");
   }
 
   if (inspect->parsed()) return inspect_command(ia, *inspect);
   if (ik->parsed()) return ik_command(ka, *ik);
-  // No subcommand: the built-in arm at the reach.toml start pose.
-  const ArmModel arm = default_two_link_arm();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.dof());
-  return run_inspect(arm, io::deg2rad({34.4, 57.3}), zero, zero, zero, Eigen::Vector2d::Zero());
+  if (const int code = run_chosen(); code >= 0) return code;
+  return run_default();
 }
 
 }  // namespace
@@ -204,6 +209,15 @@ int main(int argc, char** argv) {
   } catch (const io::InputError& e) {
     cli::print_error(e.what());
     return cli::kExitBadInput;
+  } catch (const cli::OutputError& e) {
+    cli::print_error(e.what());
+    return cli::kExitOutput;
+  } catch (const cli::Interrupted& e) {
+    cli::print_error(e.what());
+    return 130;
+  } catch (const std::filesystem::filesystem_error& e) {
+    cli::print_error(e.what());
+    return cli::kExitOutput;
   } catch (const cli::UsageError& e) {
     cli::print_error(e.what());
     return cli::kExitBadInput;

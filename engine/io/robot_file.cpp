@@ -28,9 +28,9 @@ std::string pair_text(double a, double b) {
   return out += ']';
 }
 
-/// One [[skeleton.link]] table; returns the link and its q0 (degrees). Does not finish().
-std::pair<Link, double> read_link(TableReader& t) {
-  Link link;
+/// One [[skeleton.link]] table, in file units. Does not finish().
+LinkSpec read_link(TableReader& t) {
+  LinkSpec link;
   link.length = t.number("length", Rule::positive());
   link.mass = t.number("mass", Rule::non_negative());
   link.inertia = t.number("inertia", Rule::non_negative());
@@ -62,42 +62,46 @@ std::pair<Link, double> read_link(TableReader& t) {
       t.fail(has_qmax ? "qmax" : "qmin", "expected qmin <= qmax, got qmin = " + format_number(lo) +
                                              " and qmax = " + format_number(hi));
   }
-  link.q_min = deg2rad(lo);
-  link.q_max = deg2rad(hi);
+  link.limit_min_deg = lo;
+  link.limit_max_deg = hi;
+  link.q0_deg = t.optional_number("q0");
+  return link;
+}
 
-  const double q0 = t.number_or("q0", 0.0);
-
-  // Anything else ArmModel rejects, reported at this link.
-  try {
-    (void)ArmModel(0.0, {link});
-  } catch (const std::invalid_argument& e) {
-    t.fail(without_link_prefix(e.what()));
-  }
-  return {link, q0};
+/// The arm of `skeleton` (radians, no gravity); throws std::invalid_argument.
+ArmModel arm_of(const SkeletonSpec& skeleton) {
+  Scenario s;
+  s.skeleton = skeleton;
+  return build_arm(s);
 }
 
 /// base_length and [[link]] of `t` (the [skeleton] table or, legacy, the root).
-RobotFile read_links(TableReader& t) {
-  const double base_length = t.number_or("base_length", 0.0, Rule::non_negative());
+SkeletonSpec read_links(TableReader& t) {
+  SkeletonSpec skeleton;
+  skeleton.base_length = t.number_or("base_length", 0.0, Rule::non_negative());
   std::vector<TableReader> tables = t.array_of_tables("link", 1);
-  std::vector<Link> links;
-  std::vector<double> q0_deg;
   for (TableReader& lt : tables) {
-    auto [link, q0] = read_link(lt);
+    LinkSpec link = read_link(lt);
+    // Anything else ArmModel rejects, reported at this link.
+    try {
+      (void)arm_of(SkeletonSpec{0.0, {link}});
+    } catch (const std::invalid_argument& e) {
+      lt.fail(without_link_prefix(e.what()));
+    }
     lt.finish();
-    links.push_back(link);
-    q0_deg.push_back(q0);
+    skeleton.links.push_back(std::move(link));
   }
   try {
-    return RobotFile{ArmModel(base_length, std::move(links)), std::move(q0_deg)};
+    (void)arm_of(skeleton);
   } catch (const std::invalid_argument& e) {
     t.fail(e.what());
   }
+  return skeleton;
 }
 
 }  // namespace
 
-RobotFile read_robot(TableReader& root) {
+SkeletonSpec read_skeleton(TableReader& root) {
   const bool skeleton = root.has("skeleton");
   const bool legacy_link = root.has("link"), legacy_base = root.has("base_length");
   if (skeleton && (legacy_link || legacy_base))
@@ -106,14 +110,22 @@ RobotFile read_robot(TableReader& root) {
               "[skeleton]; move it into [skeleton]");
   if (skeleton) {
     TableReader t = root.table("skeleton");
-    RobotFile robot = read_links(t);
+    SkeletonSpec spec = read_links(t);
     t.finish();
-    return robot;
+    return spec;
   }
   if (legacy_link || legacy_base) return read_links(root);
   root.fail("skeleton",
             "missing required key; expected a [skeleton] table with [[skeleton.link]] entries "
             "(or the legacy flat layout: top-level [[link]] entries)");
+}
+
+RobotFile read_robot(TableReader& root) {
+  const SkeletonSpec spec = read_skeleton(root);
+  std::vector<double> q0_deg;
+  for (const LinkSpec& l : spec.links)
+    q0_deg.push_back(l.q0_deg.value_or(0.0));
+  return RobotFile{arm_of(spec), std::move(q0_deg)};
 }
 
 }  // namespace detail

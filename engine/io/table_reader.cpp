@@ -7,11 +7,13 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 namespace skelarm::io::detail {
@@ -95,6 +97,18 @@ std::string describe_node(const toml::node& node) {
   return "nothing";
 }
 
+/// Whether `node` was written as a [table] or [[array of tables]] header (not inline).
+bool is_section(const toml::node& node) {
+  if (const toml::table* t = node.as_table()) return !t->is_inline();
+  const toml::array* a = node.as_array();
+  if (a == nullptr || a->empty()) return false;
+  for (const toml::node& e : *a) {
+    const toml::table* t = e.as_table();
+    if (t == nullptr || t->is_inline()) return false;
+  }
+  return true;
+}
+
 std::string choice_list(std::initializer_list<std::string_view> choices) {
   std::string out;
   for (std::string_view c : choices)
@@ -109,6 +123,218 @@ std::string format_number(double v) {
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Input toml++ 3.3 (Debian 12's) cannot take
+//
+// toml++ 3.3's is_non_ascii_horizontal_whitespace reaches TOML_UNREACHABLE
+// (__builtin_unreachable: undefined behaviour, also in Debian's compiled library) for most code
+// points of its lookup blocks 0, 11 and 63 — U+00A1..U+0499, U+2C5E..U+3057 and
+// U+FB26..U+FEFF, the whitespace U+3000 and U+FEFF aside (marzer/tomlplusplus#190, #295; fixed
+// by #305 after 3.3). The parser asks it about every character outside strings and comments
+// ("dt = 0.002°"), about the character after a backslash in a multi-line basic string, and
+// about the first one after a line-ending backslash. guard_toml finds those spots with a small
+// lexer (strings and comments) before toml++ sees the text: a non-ASCII code point outside
+// strings and comments (never valid TOML) and an unsafe one after a backslash (never a valid
+// escape) become U+0001, at the same line and column, so that toml++ reports its error there,
+// which parse_guarded words for the real character. The one valid document refused is an
+// unsafe code point right after a line-ending backslash.
+//
+// (toml++ 3.3 also states parser preconditions that malformed input breaks, "[&" or "a = [ }",
+// as TOML_ASSERT_ASSUME; Debian's library is built by GCC without assertions, where that is a
+// no-op and the input is reported as the error it is.)
+
+namespace {
+
+constexpr char kPlaceholder = '\x01';
+
+/// The code point whose UTF-8 sequence starts at text[i] (a byte >= 0x80) and its length in
+/// bytes; {0, 1} for a malformed sequence (toml++ reports those itself).
+std::pair<char32_t, std::size_t> decode_utf8(std::string_view text, std::size_t i) {
+  const auto lead = static_cast<unsigned char>(text[i]);
+  const std::size_t len = lead >= 0xF8   ? 0
+                          : lead >= 0xF0 ? 4
+                          : lead >= 0xE0 ? 3
+                          : lead >= 0xC0 ? 2
+                                         : 0;
+  if (len == 0 || i + len > text.size()) return {0, 1};
+  char32_t cp = lead & (0x7Fu >> len);
+  for (std::size_t k = 1; k < len; ++k) {
+    const auto b = static_cast<unsigned char>(text[i + k]);
+    if ((b & 0xC0) != 0x80) return {0, 1};
+    cp = (cp << 6) | (b & 0x3Fu);
+  }
+  return {cp, len};
+}
+
+/// toml++ 3.3's is_non_ascii_horizontal_whitespace(c): {whether c is such whitespace,
+/// whether the lookup works for c}.
+std::pair<bool, bool> toml_non_ascii_space(char32_t c) {
+  if (c < 0xA0 || c > 0xFEFF) return {false, true};
+  const std::uint64_t block = (c - 0xA0u) / 0x3FAu;
+  if ((std::uint64_t{1} << block) & 0x7FFFFFFFFFFFF75Eull) return {false, true};
+  if (c == 0xA0 || c == 0x3000 || c == 0xFEFF) return {true, true};
+  if (block == 5) return {c == 0x1680 || c == 0x180E, true};
+  if (block == 7)
+    return {(c >= 0x2000 && c <= 0x200B) || (c >= 0x205F && c <= 0x2060) || c == 0x202F, true};
+  return {false, false};
+}
+
+/// A code point guard_toml replaced by kPlaceholder, and what to say when toml++ stops there.
+struct Replaced {
+  int line{1};
+  int column{1};
+  std::string message;
+};
+
+struct Guarded {
+  std::string text;  ///< what toml++ may parse, when changed (else the input itself)
+  bool changed{false};
+  std::vector<Replaced> replaced;
+};
+
+Guarded guard_toml(std::string_view text) {
+  enum class In { code, comment, basic, ml_basic, literal, ml_literal };
+  Guarded g;
+  In in = In::code;
+  bool trimming = false;  // after a line-ending backslash in a multi-line basic string
+  int line = 1;
+  int column = 0;          // of text[i], in code points (as toml++ counts)
+  std::size_t copied = 0;  // text[0, copied) is in g.text (once changed)
+  const auto replace = [&](std::size_t at, std::size_t len, int col, std::string message) {
+    g.text.append(text.substr(copied, at - copied));
+    g.text += kPlaceholder;
+    copied = at + len;
+    g.changed = true;
+    g.replaced.push_back({line, col, std::move(message)});
+  };
+  const auto shown = [&](std::size_t at, std::size_t len) {
+    return std::string(text.substr(at, len));
+  };
+  const auto run_of = [&](std::size_t i, char q) {
+    std::size_t n = 0;
+    while (i + n < text.size() && text[i + n] == q)
+      ++n;
+    return n;
+  };
+  const std::size_t first = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // toml++ skips a BOM
+  for (std::size_t i = first; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      if (in == In::comment || in == In::basic || in == In::literal) in = In::code;
+      continue;
+    }
+    std::size_t len = 1;  // of the code point at i
+    char32_t cp = c;
+    if (c >= 0x80) {
+      std::tie(cp, len) = decode_utf8(text, i);
+      if (cp == 0) continue;  // malformed: toml++'s own error
+    }
+    switch (in) {
+      case In::code:
+        if (c >= 0x80)
+          replace(i, len, column,
+                  "unexpected character '" + shown(i, len) +
+                      "'; outside strings and comments TOML allows only ASCII characters");
+        else if (c == '#')
+          in = In::comment;
+        else if (c == '"' || c == '\'') {
+          const bool multi_line = run_of(i, static_cast<char>(c)) >= 3;
+          in = c == '"' ? (multi_line ? In::ml_basic : In::basic)
+                        : (multi_line ? In::ml_literal : In::literal);
+          if (multi_line) {
+            i += 2;
+            column += 2;
+          }
+        }
+        break;
+      case In::comment:
+        break;
+      case In::basic:
+        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n' &&
+            static_cast<unsigned char>(text[i + 1]) < 0x80) {
+          ++i;  // an escaped ASCII character, '"' among them
+          ++column;
+        } else if (c == '"') {
+          in = In::code;
+        }
+        break;
+      case In::literal:
+        if (c == '\'') in = In::code;
+        break;
+      case In::ml_literal:
+      case In::ml_basic: {
+        const char quote = in == In::ml_basic ? '"' : '\'';
+        if (trimming) {
+          if (c == ' ' || c == '\t' || c == '\r') continue;
+          const auto [space, works] = toml_non_ascii_space(cp);
+          if (space) {
+            i += len - 1;
+            continue;
+          }
+          if (!works) {
+            char code[16];
+            std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(cp));
+            replace(i, len, column,
+                    "the TOML library (toml++ 3.3) cannot read '" + shown(i, len) +
+                        "' as the first character after a line-ending backslash; put it on the "
+                        "backslash's line or write it as " +
+                        code);
+          }
+          trimming = false;
+        }
+        if (c == static_cast<unsigned char>(quote)) {
+          const std::size_t n = run_of(i, quote);
+          if (n >= 3) in = In::code;
+          i += n - 1;
+          column += static_cast<int>(n - 1);
+        } else if (c == '\\' && in == In::ml_basic) {
+          std::size_t k = i + 1;
+          while (k < text.size() && (text[k] == ' ' || text[k] == '\t'))
+            ++k;
+          if (k < text.size() && (text[k] == '\n' || text[k] == '\r')) {
+            trimming = true;  // the blanks up to the line break are skipped above
+          } else if (i + 1 < text.size() && text[i + 1] != '\n') {
+            ++column;
+            if (static_cast<unsigned char>(text[i + 1]) < 0x80) {
+              ++i;
+            } else {
+              const auto [next, next_len] = decode_utf8(text, i + 1);
+              if (next != 0 && !toml_non_ascii_space(next).second)
+                replace(i + 1, next_len, column,
+                        "Error while parsing string: unknown escape sequence '\\" +
+                            shown(i + 1, next_len) + "'");
+              i += next == 0 ? 1 : next_len;
+            }
+          }
+        }
+        break;
+      }
+    }
+    i += len - 1;
+  }
+  if (g.changed) g.text.append(text.substr(copied));
+  return g;
+}
+
+/// toml::parse, its error an InputError (told in guard_toml's words where it replaced a
+/// character).
+toml::table parse_guarded(std::string_view text, const std::string& source_name, const Guarded& g) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto [line, column] = position(e.source());
+    for (const Replaced& r : g.replaced)
+      if (r.line == line && r.column == column)
+        throw InputError(source_name, line, column, "", r.message);
+    throw InputError(source_name, line, column, "", std::string(e.description()));
+  }
+}
+
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // NumberRule
@@ -187,7 +413,9 @@ void ValueReader::fail_expected(const std::string& expected) const {
 double ValueReader::number(const NumberRule& rule) const {
   const toml::node& node = as_node(node_);
   if (!node.is_number()) fail_expected(rule.describe());
-  const double v = node.value<double>().value();
+  // Not node.value<double>(): it refuses integers a double cannot hold exactly (2^53 + 1).
+  const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get())
+                                     : node.as_floating_point()->get();
   if (!std::isfinite(v)) fail_expected("a finite number");
   if (!rule.accepts(v)) fail_expected(rule.describe());
   return v;
@@ -244,6 +472,36 @@ std::vector<double> ValueReader::number_list(const NumberRule& rule, std::size_t
   if (arr == nullptr || arr->size() < min_count) fail_expected(expected);
   std::vector<double> out;
   out.reserve(arr->size());
+  for (const ValueReader& e : elements())
+    out.push_back(e.number(rule));
+  return out;
+}
+
+std::vector<std::int64_t> ValueReader::integers(std::size_t n, const NumberRule& rule,
+                                                std::string_view shape) const {
+  std::string expected = count_of(n, "integer", "integers");
+  if (!shape.empty()) expected.append(" ").append(shape);
+  const toml::array* arr = as_node(node_).as_array();
+  if (arr == nullptr || arr->size() != n) fail_expected(expected);
+  std::vector<std::int64_t> out;
+  out.reserve(n);
+  for (const ValueReader& e : elements())
+    out.push_back(e.integer(rule));
+  return out;
+}
+
+std::vector<double> ValueReader::scalar_or_numbers(std::size_t n, const NumberRule& rule,
+                                                   std::string_view shape) const {
+  const toml::node& node = as_node(node_);
+  if (node.is_number()) return {number(rule)};
+  const toml::array* arr = node.as_array();
+  if (arr == nullptr || arr->size() != n) {
+    std::string expected = rule.describe() + " or an array of " + count_of(n, "number", "numbers");
+    if (!shape.empty()) expected.append(" ").append(shape);
+    fail_expected(expected);
+  }
+  std::vector<double> out;
+  out.reserve(n);
   for (const ValueReader& e : elements())
     out.push_back(e.number(rule));
   return out;
@@ -314,12 +572,8 @@ TableReader::~TableReader() {
 TableReader TableReader::parse(std::string_view toml_text, const std::string& source_name) {
   auto doc = std::make_shared<Document>();
   doc->file = source_name;
-  try {
-    doc->root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto [line, column] = position(e.source());
-    throw InputError(source_name, line, column, "", std::string(e.description()));
-  }
+  const Guarded g = guard_toml(toml_text);
+  doc->root = parse_guarded(g.changed ? std::string_view(g.text) : toml_text, source_name, g);
   auto impl = std::make_unique<Impl>();
   impl->table = &doc->root;
   impl->doc = std::move(doc);
@@ -506,6 +760,13 @@ std::vector<TableReader> TableReader::array_of_tables(std::string_view key, std:
   return out;
 }
 
+std::vector<std::string> TableReader::unconsumed_keys() const {
+  std::vector<std::string> out;
+  for (const std::string& k : keys())
+    if (impl_->consumed.count(k) == 0) out.push_back(k);
+  return out;
+}
+
 void TableReader::ignore(std::string_view key) {
   impl_->know(key);
   if (impl_->table->contains(key)) impl_->consumed.emplace(key);
@@ -524,7 +785,8 @@ void TableReader::finish() {
     if (first == nullptr || position(k.source()) < position(first->source())) first = &k;
   }
   if (first != nullptr) {
-    std::string message = "unknown key";
+    std::string message =
+        is_section(*impl_->table->get(first->str())) ? "unknown section" : "unknown key";
     if (impl_->known.empty()) {
       message += "; this table takes no keys";
     } else {

@@ -208,7 +208,7 @@ TEST_CASE("located errors: one per class", "[io][robot]") {
   }
   SECTION("unknown key in [skeleton]") {
     CHECK(error_of(kLink0 + "[[skeleton.links]]\nlength = 1\n") ==
-          "bad.toml:6:12: skeleton.links: unknown key; expected one of: base_length, link");
+          "bad.toml:6:12: skeleton.links: unknown section; expected one of: base_length, link");
   }
   SECTION("the first unknown key in source order is reported") {
     CHECK(error_of(kLink0 + "zeta = 1\nalpha = 2\n") ==

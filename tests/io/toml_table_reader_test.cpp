@@ -146,6 +146,127 @@ TEST_CASE("accessor errors are located and say expected/got", "[io][toml]") {
   // An unknown top-level section.
   root.ignore("name");
   CHECK(error_of([&] { root.finish(); }) ==
-        "demo.toml:14:2: report: unknown key; expected one of: controller, task, name");
+        "demo.toml:14:2: report: unknown section; expected one of: controller, task, name");
   root.ignore_rest();
+}
+
+TEST_CASE("scalar_or_numbers, integers and unconsumed_keys", "[io][toml]") {
+  TableReader root = TableReader::parse(R"(kp = 200
+kd = [30, 20.5]
+size = [640, 480]
+half = [640, 0.5]
+big = 9007199254740993
+inline = { a = 1 }
+[section]
+)",
+                                        "more.toml");
+  CHECK(root.unconsumed_keys() ==
+        std::vector<std::string>{"kp", "kd", "size", "half", "big", "inline", "section"});
+  // A scalar stays one value (the caller expands it); an array has one value per joint.
+  CHECK(root.value("kp", "").scalar_or_numbers(2) == std::vector<double>{200});
+  CHECK(root.value("kd", "").scalar_or_numbers(2) == std::vector<double>{30, 20.5});
+  CHECK(error_of([&] {
+          root.value("kd", "").scalar_or_numbers(3, NumberRule::non_negative(), "(one per joint)");
+        }) ==
+        "more.toml:2:6: kd: expected a number >= 0 or an array of 3 numbers (one per joint), got "
+        "an array of 2 values");
+  CHECK(root.value("size", "").integers(2, NumberRule::at_least(1)) ==
+        std::vector<std::int64_t>{640, 480});
+  CHECK(error_of([&] { root.value("half", "").integers(2, {}, "[width, height]"); }) ==
+        "more.toml:4:14: half[1]: expected an integer, got 0.5");
+  CHECK(error_of([&] { root.value("half", "").integers(3, {}, "[w, h, d]"); }) ==
+        "more.toml:4:8: half: expected 3 integers [w, h, d], got an array of 2 values");
+  CHECK(root.unconsumed_keys() == std::vector<std::string>{"big", "inline", "section"});
+  // An integer a double cannot hold exactly is rounded, as a float literal would be.
+  CHECK(root.number("big") == 9007199254740992.0);
+  // An inline table is a key; a [table] header is a section.
+  root.ignore("section");
+  CHECK(error_of([&] { root.finish(); }) ==
+        "more.toml:6:1: inline: unknown key; expected one of: kp, kd, size, half, big, section");
+  root.ignore("inline");
+  CHECK(root.unconsumed_keys().empty());
+  root.finish();
+}
+
+TEST_CASE("malformed headers and arrays are located syntax errors", "[io][toml]") {
+  // toml++ 3.3 breaks a stated precondition of its parser on these (an assertion in a build
+  // with assertions); the library the project links reports them as errors.
+  const auto syntax_error = [](const std::string& text) {
+    return error_of([&] { (void)TableReader::parse(text, "h.toml"); });
+  };
+  const std::string expected =
+      "Error while parsing key: expected bare key starting character or string delimiter, saw ";
+  CHECK(syntax_error("[&") == "h.toml:1:2: " + expected + "'&'");
+  CHECK(syntax_error("a = 1\n  [[[1]]]\n") == "h.toml:2:5: " + expected + "'['");
+  CHECK(syntax_error("[ \t\n") == "h.toml:1:4: " + expected + "'\\n'");
+  CHECK(syntax_error("[[\x01x]]") == "h.toml:1:3: " + expected + "'\\u0001'");
+  CHECK(syntax_error("\xEF\xBB\xBF[\xC3\xA9]") ==
+        "h.toml:1:2: unexpected character '\xC3\xA9'; outside strings and comments TOML allows "
+        "only ASCII characters");
+  CHECK(syntax_error("[\xFF]") == "h.toml:1:1: Encountered invalid utf-8 sequence");
+  CHECK(syntax_error("a = [ }") ==
+        "h.toml:1:7: Error while parsing value: could not determine "
+        "value type");
+  CHECK(syntax_error("a = { b = [2 } }") ==
+        "h.toml:1:14: Error while parsing array: expected comma or closing ']', saw '}'");
+  CHECK(syntax_error("b = 1979-05-27Tx") ==
+        "h.toml:1:5: Error while parsing value: could not determine value type");
+  // Brackets and non-ASCII text inside strings and comments are fine.
+  TableReader ok = TableReader::parse(R"(a = "[&" # [&
+b = '''
+[&
+'''
+c = """
+[[[1]]] \"""
+"""
+d = [
+  [1], # [&
+  ['[&'],
+]
+e = { f = "[&", g = [{}, { h = [1] }] }
+["g".'h']
+[[i]]
+)",
+                                      "ok.toml");
+  CHECK(ok.keys() == std::vector<std::string>{"a", "b", "c", "d", "e", "g", "i"});
+  ok.ignore_rest();
+  CHECK(syntax_error("[ [a]]") ==
+        "h.toml:1:3: Error while parsing table header: [[array-of-table]] "
+        "brackets must be contiguous (i.e. [ [ this ] ] is prohibited)");
+}
+
+TEST_CASE("characters toml++ 3.3's whitespace lookup cannot take are errors, not UB",
+          "[io][toml]") {
+  const auto syntax_error = [](const std::string& text) {
+    return error_of([&] { (void)TableReader::parse(text, "w.toml"); });
+  };
+  // Outside strings and comments (never valid TOML).
+  CHECK(syntax_error("dt = 0.002\xC2\xB0\n") ==
+        "w.toml:1:11: unexpected character '\xC2\xB0'; outside strings and comments TOML allows "
+        "only ASCII characters");
+  CHECK(syntax_error("a = 1\nd\xC2\xB7t = 1\n") ==
+        "w.toml:2:2: unexpected character '\xC2\xB7'; outside strings and comments TOML allows "
+        "only ASCII characters");
+  // After a backslash in a multi-line basic string (never a valid escape).
+  CHECK(syntax_error("a = \"\"\"\\\xC2\xA7\"\"\"\n") ==
+        "w.toml:1:9: Error while parsing string: unknown escape sequence '\\\xC2\xA7'");
+  // Right after a line-ending backslash: valid TOML, but toml++ 3.3 cannot read it.
+  CHECK(syntax_error("a = \"\"\"\\\n   \xC3\xA9t\xC3\xA9\"\"\"\n") ==
+        "w.toml:2:4: the TOML library (toml++ 3.3) cannot read '\xC3\xA9' as the first character "
+        "after a line-ending backslash; put it on the backslash's line or write it as \\u00E9");
+  // An earlier error is still the one reported.
+  CHECK(syntax_error("a = = 1\nb = 1\xC2\xB0\n") ==
+        "w.toml:1:5: Error while parsing value: could not determine value type");
+  // Non-ASCII text in strings and comments is fine, also after other escapes.
+  TableReader ok = TableReader::parse(
+      "a = \"\xC2\xB0\xC3\xA9\xE6\xBC\xA2\" # \xC2\xB0 \xE6\xBC\xA2\n"
+      "b = \"\"\"\n\xC2\xA7\n\\\"\xC2\xA7\"\"\"\n"
+      "c = '\xC2\xA7'\n"
+      "d = '''\xC2\xA7'''\n"
+      "e = \"\"\"\\\n  x\xC2\xA7\"\"\"\n",
+      "ok.toml");
+  CHECK(ok.string("a") == "\xC2\xB0\xC3\xA9\xE6\xBC\xA2");
+  CHECK(ok.string("b") == "\xC2\xA7\n\"\xC2\xA7");
+  CHECK(ok.string("e") == "x\xC2\xA7");
+  ok.ignore_rest();
 }

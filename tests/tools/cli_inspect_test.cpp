@@ -144,23 +144,6 @@ TEST_CASE("inspect --gravity applies to bias and inverse and forward dynamics", 
   }
 }
 
-TEST_CASE("no arguments: inspect of the default arm at the reach start pose", "[cli][inspect]") {
-  const json out = run_inspect_ok({});
-  const skelarm::ArmModel arm = skelarm::default_two_link_arm();
-  const Eigen::VectorXd q = skelarm::io::deg2rad({34.4, 57.3});
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
-  CHECK(skelarm::test::to_vector(out["q"]) == q);
-  CHECK(skelarm::test::to_vector(out["dq"]) == zero);
-  CHECK(skelarm::test::to_vector(out["gravity"]) == Eigen::Vector2d::Zero());
-  // Every printed double reads back bit-identical to the same computation done here.
-  skelarm::Workspace ws(arm);
-  skelarm::forward_kinematics(arm, ws.kin, q);
-  CHECK(skelarm::test::to_vector(out["endpoint"]) == Eigen::VectorXd(ws.kin.endpoint()));
-  skelarm::mass_matrix(arm, ws, q);
-  CHECK(skelarm::test::to_matrix(out["mass_matrix"]) == ws.mass_matrix);
-  CHECK(out["kinetic_energy"].get<double>() == 0.0);
-}
-
 TEST_CASE("inspect prints doubles that read back bit-identical", "[cli][inspect]") {
   const auto file = skelarm::test::write_scratch_file("inspect_roundtrip.toml", kTwoLinkRobot);
   const skelarm::ArmModel arm = skelarm::io::load_robot(file);

@@ -63,13 +63,15 @@ inline std::filesystem::path write_scratch_file(const std::string& name, const s
   return path;
 }
 
-/// Runs SKELARM_BINARY with `args` (no shell interpretation of them).
-inline RunResult run_skelarm(const std::vector<std::string>& args) {
+/// Runs SKELARM_BINARY with `args` (no shell interpretation of them), in folder `cwd` when given.
+inline RunResult run_skelarm(const std::vector<std::string>& args,
+                             const std::filesystem::path& cwd = {}) {
   static std::atomic<int> counter{0};
   const int id = counter++;
   const auto out = scratch_dir() / ("stdout_" + std::to_string(id));
   const auto err = scratch_dir() / ("stderr_" + std::to_string(id));
-  std::string cmd = shell_quote(SKELARM_BINARY);
+  std::string cmd = cwd.empty() ? std::string() : "cd " + shell_quote(cwd.string()) + " && ";
+  cmd += shell_quote(SKELARM_BINARY);
   for (const std::string& a : args)
     cmd.append(" ").append(shell_quote(a));
   cmd.append(" >").append(shell_quote(out.string()));

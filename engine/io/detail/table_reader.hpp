@@ -91,11 +91,18 @@ class ValueReader {
                               std::string_view shape = {}) const;
   /// An array of any number (>= min_count) of numbers satisfying `rule`.
   std::vector<double> number_list(const NumberRule& rule = {}, std::size_t min_count = 0) const;
+  /// An array of exactly `n` integers, each satisfying `rule` (messages as numbers()).
+  std::vector<std::int64_t> integers(std::size_t n, const NumberRule& rule = {},
+                                     std::string_view shape = {}) const;
   /// [x, y].
   Eigen::Vector2d vec2(const NumberRule& rule = {}) const;
   /// A scalar (repeated n times) or an array of exactly n numbers ("kp = 200" or "kp = [200,
   /// 150]").
   std::vector<double> number_or_list(std::size_t n, const NumberRule& rule = {}) const;
+  /// A scalar (kept as one value) or an array of exactly n numbers: "kp = 200" → {200},
+  /// "kp = [200, 150]" → {200, 150}. `shape` names the array in messages ("(one per joint)").
+  std::vector<double> scalar_or_numbers(std::size_t n, const NumberRule& rule = {},
+                                        std::string_view shape = {}) const;
   /// The elements of an array (any types; check each).
   std::vector<ValueReader> elements() const;
   /// This value as a table (inline or not); finish() it when done.
@@ -185,12 +192,17 @@ class TableReader {
   /// min_count is 0, else "missing required key". Each entry must be finish()ed.
   std::vector<TableReader> array_of_tables(std::string_view key, std::size_t min_count = 0);
 
+  /// The keys present that nobody consumed so far, in source order (what finish() would
+  /// report, first one first) — for callers that explain some of them better.
+  std::vector<std::string> unconsumed_keys() const;
+
   /// Consume `key` without reading it (someone else's business).
   void ignore(std::string_view key);
   /// Consume every key not read so far and mark the table finished.
   void ignore_rest();
   /// Throws InputError at the first (in source order) key that was not consumed:
-  /// "<path>: unknown key; expected one of: a, b, c".
+  /// "<path>: unknown key; expected one of: a, b, c" ("unknown section" when it is a
+  /// [table] or [[array of tables]] header).
   void finish();
 
   /// Throws InputError located at the table: "<where()>: <message>".

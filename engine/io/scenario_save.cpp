@@ -1,0 +1,370 @@
+// save_scenario: the fully resolved scenario as TOML (see scenario_file.hpp). Every key is
+// written with the name the loader reads, so that load(save(s)) == s.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <system_error>
+
+#include "engine/io/scenario_file.hpp"
+
+namespace skelarm::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A double that TOML reads back as exactly `v`: the shortest round-trip digits, with ".0"
+/// added when they would otherwise read as an integer ("200" → "200.0").
+std::string number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string out(buf, res.ptr);
+  if (out.find_first_of(".e") == std::string::npos) out += ".0";
+  return out;
+}
+
+std::string integer(long long v) {
+  return std::to_string(v);
+}
+
+std::string boolean(bool v) {
+  return v ? "true" : "false";
+}
+
+/// Whether `s` is valid UTF-8 (TOML documents must be).
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = 0;
+    unsigned min = 0;
+    unsigned cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2, min = 0x80, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3, min = 0x800, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4, min = 0x10000, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + len > s.size()) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+
+/// A TOML basic string. `what` names the value in the error for a string that is not UTF-8.
+std::string string(std::string_view s, std::string_view what) {
+  if (!valid_utf8(s))
+    throw std::invalid_argument("save_scenario: " + std::string(what) +
+                                " is not valid UTF-8, which TOML cannot hold");
+  std::string out = "\"";
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (c < 0x20 || c == 0x7F) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(c));
+          out += buf;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + '"';
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out += (i ? ", " : "") + number(v[i]);
+  return out + "]";
+}
+
+std::string vec2(const Eigen::Vector2d& v) {
+  return list({v.x(), v.y()});
+}
+
+/// A gain: one value is written as a scalar, several as an array.
+std::string gain(const std::vector<double>& v) {
+  return v.size() == 1 ? number(v[0]) : list(v);
+}
+
+class Writer {
+ public:
+  void section(std::string_view header) {
+    if (!out_.empty()) out_ += '\n';
+    out_ += header;
+    out_ += '\n';
+  }
+  void key(std::string_view k, const std::string& value) {
+    out_ += k;
+    out_ += " = ";
+    out_ += value;
+    out_ += '\n';
+  }
+  void line(const std::string& text) { out_ += text + '\n'; }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+std::string target_table(const TargetSpec& t, const std::string& what) {
+  std::string out = "{ pos = " + vec2(t.pos) + ", label = " + string(t.label, what + ".label") +
+                    ", color = " + string(t.color, what + ".color");
+  if (t.tolerance) out += ", tolerance = " + number(*t.tolerance);
+  return out + " }";
+}
+
+void write_skeleton(Writer& w, const SkeletonSpec& sk) {
+  w.section("[skeleton]");
+  w.key("base_length", number(sk.base_length));
+  for (const LinkSpec& l : sk.links) {
+    w.section("[[skeleton.link]]");
+    w.key("length", number(l.length));
+    w.key("mass", number(l.mass));
+    w.key("inertia", number(l.inertia));
+    w.key("com", vec2(l.com));
+    w.key("limits", list({l.limit_min_deg, l.limit_max_deg}));
+    if (l.q0_deg) w.key("q0", number(*l.q0_deg));
+  }
+}
+
+void write_initial(Writer& w, const Scenario& s) {
+  // The resolved defaults, when the scenario was built by hand without them.
+  std::vector<double> q = s.initial.q_deg, dq = s.initial.dq_deg;
+  if (q.empty())
+    for (const LinkSpec& l : s.skeleton.links)
+      q.push_back(l.q0_deg.value_or(0.0));
+  if (dq.empty()) dq.assign(s.skeleton.links.size(), 0.0);
+  w.section("[initial]");
+  w.key("q", list(q));
+  w.key("dq", list(dq));
+}
+
+bool uses_schedule(TaskType t) {
+  return t == TaskType::reaching || t == TaskType::multi_target_reaching ||
+         t == TaskType::joint_reaching;
+}
+
+bool uses_conversion(TaskType t) {
+  return t == TaskType::reaching || t == TaskType::multi_target_reaching ||
+         t == TaskType::periodic_curve || t == TaskType::trajectory_tracking;
+}
+
+void write_curve(Writer& w, const CurveParams& c) {
+  w.key("curve", string(to_string(c.type), "task.curve"));
+  w.key("center", vec2(c.center));
+  switch (c.type) {
+    case CurveType::circle:
+      w.key("radius", number(c.radius));
+      w.key("phase", number(c.phase));
+      break;
+    case CurveType::ellipse:
+      w.key("a", number(c.a));
+      w.key("b", number(c.b));
+      w.key("phase", number(c.phase));
+      break;
+    case CurveType::lemniscate:
+      w.key("a", number(c.a));
+      break;
+    case CurveType::vertical_lemniscate:
+      w.key("a", number(c.a));
+      w.key("b", number(c.b));
+      break;
+    case CurveType::rose:
+      w.key("a", number(c.a));
+      w.key("k", number(c.k));
+      break;
+  }
+  w.key("period", number(c.period));
+}
+
+void write_task(Writer& w, const TaskSpec& t) {
+  w.section("[task]");
+  w.key("type", string(to_string(t.type), "task.type"));
+  w.key("duration", number(t.duration));
+  if (uses_schedule(t.type)) w.key("schedule", string(to_string(t.schedule), "task.schedule"));
+  switch (t.type) {
+    case TaskType::reaching:
+      if (t.target) w.key("target", target_table(*t.target, "task.target"));
+      break;
+    case TaskType::multi_target_reaching:
+      w.line("targets = [");
+      for (std::size_t i = 0; i < t.targets.size(); ++i)
+        w.line("  " + target_table(t.targets[i], "task.targets[" + std::to_string(i) + "]") + ",");
+      w.line("]");
+      w.key("active", integer(t.active));
+      break;
+    case TaskType::periodic_curve:
+      write_curve(w, t.curve);
+      break;
+    case TaskType::trajectory_tracking:
+    case TaskType::joint_trajectory_tracking:
+      w.key("file", string(t.file, "task.file"));
+      w.key("interpolator", string(to_string(t.interpolator), "task.interpolator"));
+      break;
+    case TaskType::joint_reaching:
+      w.key("q_target", list(t.q_target_deg));
+      break;
+  }
+  if (uses_conversion(t.type)) {
+    w.key("conversion", string(to_string(t.conversion), "task.conversion"));
+    if (t.conversion == Conversion::ik)
+      w.key("ik_method", string(to_string(t.ik_method), "task.ik_method"));
+    w.key("reference_dt", number(t.reference_dt));
+    if (t.conversion == Conversion::resolved_rate) {
+      w.key("damping", number(t.damping));
+      w.key("k_task", number(t.k_task));
+    }
+  }
+}
+
+void write_controller(Writer& w, const ControllerSpec& c) {
+  w.section("[controller]");
+  w.key("type", string(to_string(c.type), "controller.type"));
+  if (c.type == ControllerType::mpc) {
+    w.key("horizon", integer(c.horizon));
+    w.key("q_weight", gain(c.q_weight));
+    w.key("dq_weight", gain(c.dq_weight));
+    w.key("tau_weight", number(c.tau_weight));
+    w.key("terminal_weight", gain(c.terminal_weight));
+    if (!c.tau_max.empty()) w.key("tau_max", gain(c.tau_max));
+    w.key("limit_weight", number(c.limit_weight));
+    w.key("max_iter", integer(c.max_iter));
+    w.key("hard_limits", boolean(c.hard_limits));
+    w.key("endpoint_weight", number(c.endpoint_weight));
+  } else {
+    w.key("kp", gain(c.kp));
+    w.key("kd", gain(c.kd));
+  }
+  w.section("[controller.model_error]");
+  w.key("mass_scale", number(c.mass_scale));
+  w.key("inertia_scale", number(c.inertia_scale));
+}
+
+void write_atomically(const std::string& text, const fs::path& file) {
+  static std::atomic<unsigned> counter{0};
+  const auto error = [&](int err, const char* what) {
+    return fs::filesystem_error(std::string("save_scenario: ") + what, file,
+                                std::error_code(err, std::generic_category()));
+  };
+  fs::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  int fd = -1;
+  fs::path tmp;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    tmp = dir / ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                 std::to_string(counter++));
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) throw error(errno, "cannot create a temporary file");
+  }
+  if (fd < 0) throw error(EEXIST, "cannot create a temporary file");
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw error(err, "cannot write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw error(err, "cannot write");
+  }
+  if (::rename(tmp.c_str(), file.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw error(err, "cannot replace the file");
+  }
+}
+
+}  // namespace
+
+std::string save_scenario(const Scenario& s) {
+  Writer w;
+  write_skeleton(w, s.skeleton);
+  write_initial(w, s);
+  write_task(w, s.task);
+
+  w.section("[simulator]");
+  w.key("dt", number(s.simulator.dt));
+  w.key("enforce_limits", boolean(s.simulator.enforce_limits));
+  w.key("gravity", vec2(s.simulator.gravity));
+
+  write_controller(w, s.controller);
+
+  for (const Disturbance& d : s.disturbances) {
+    w.section("[[disturbance]]");
+    w.key("start", number(d.start));
+    w.key("stop", number(d.stop));
+    w.key("force", vec2(d.force));
+  }
+
+  const RenderSpec& r = s.render;
+  w.section("[render]");
+  w.key("size", "[" + integer(r.width) + ", " + integer(r.height) + "]");
+  w.key("fps", number(r.fps));
+  w.key("frames", boolean(r.frames));
+  w.key("show_com", boolean(r.show_com));
+  w.key("trail", boolean(r.trail));
+  w.key("ghosts", integer(r.ghosts));
+
+  w.section("[report.thresholds]");
+  for (const ThresholdSpec& th : s.report.thresholds)
+    w.key(string(th.metric, "a report threshold's metric"),
+          th.equals ? boolean(*th.equals) : number(th.max));
+  return w.take();
+}
+
+void save_scenario(const Scenario& s, const fs::path& file) {
+  write_atomically(save_scenario(s), file);
+}
+
+}  // namespace skelarm::io

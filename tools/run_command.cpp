@@ -1,0 +1,219 @@
+#include "run_command.hpp"
+
+#include <nlopt.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "cli_values.hpp"
+#include "engine/io/meta_toml.hpp"
+#include "engine/io/statelog_file.hpp"
+#include "engine/kinematics.hpp"
+#include "engine/text.hpp"
+
+namespace skelarm::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<int> g_interrupted{0};
+
+extern "C" void on_signal(int sig) { g_interrupted.store(sig); }
+
+// A folder beside `out` that is removed unless committed into place.
+class StagingFolder {
+ public:
+  explicit StagingFolder(fs::path out) : out_(std::move(out)) {
+    const fs::path parent = out_.parent_path().empty() ? fs::path(".") : out_.parent_path();
+    fs::create_directories(parent);
+    tmp_ = parent / ("." + out_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directory(tmp_);
+  }
+  ~StagingFolder() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(tmp_, ec);
+  }
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+
+  const fs::path& path() const { return tmp_; }
+
+  /// Replace `out` by the staged folder (the old one is removed only once the new one is in).
+  void commit() {
+    const fs::path old = tmp_.string() + ".old";
+    std::error_code ec;
+    fs::remove_all(old, ec);
+    const bool had = fs::exists(out_);
+    if (had) fs::rename(out_, old);
+    fs::rename(tmp_, out_);
+    committed_ = true;
+    if (had) fs::remove_all(old, ec);
+  }
+
+ private:
+  fs::path out_, tmp_;
+  bool committed_{false};
+};
+
+MetaValue vector_meta(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  MetaValue::Array a;
+  for (double x : v) a.emplace_back(x);
+  return MetaValue(std::move(a));
+}
+
+MetaValue provenance() {
+  MetaValue p;
+  p["program"] = "skelarm";
+  p["skelarm"] = SKELARM_VERSION;
+  p["git_revision"] = SKELARM_GIT_REVISION;
+  p["build_type"] = SKELARM_BUILD_TYPE;
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt_version(&major, &minor, &bugfix);
+  p["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+               "." + std::to_string(EIGEN_MINOR_VERSION);
+  p["nlopt"] = std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix);
+  return p;
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace
+
+void install_interrupt_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+LoadedScenario load_for_run(const std::optional<fs::path>& file,
+                            const io::ScenarioOverrides& overrides) {
+  LoadedScenario l;
+  if (file) {
+    l.scenario = io::load_scenario(*file);
+    l.directory = file->parent_path();
+    l.source = file->string();
+  } else {
+    l.scenario = io::parse_scenario(default_scenario_text(), "reach.toml");
+    l.source = "built-in reach.toml";
+  }
+  l.scenario = io::apply_overrides(std::move(l.scenario), overrides);
+  return l;
+}
+
+LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file) {
+  const MetaValue* config = log.extra.find("source_config");
+  if (!config || !config->is_table() || config->table().empty())
+    throw UsageError(log_file.string() + ": the log has no [extra.source_config] scenario");
+  LoadedScenario l;
+  l.source = log_file.string() + " [extra.source_config]";
+  l.directory = log_file.parent_path();
+  l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
+  // The name: the folder of a run.sklog.npz, else the log file's stem.
+  std::string stem = log_file.filename().string();
+  for (const char* ext : {".sklog.npz", ".npz"})
+    if (stem.size() > std::string(ext).size() && stem.ends_with(ext)) {
+      stem.resize(stem.size() - std::string(ext).size());
+      break;
+    }
+  const std::string folder = fs::absolute(log_file).parent_path().filename().string();
+  l.scenario.name = stem == "run" && !folder.empty() ? folder : stem;
+  return l;
+}
+
+StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
+                                RunStatus* status, std::string* reason) {
+  const Scenario& s = loaded.scenario;
+  std::optional<StateLog> recording;
+  Scenario embedded = s;  // what [extra.source_config] holds: the resolved scenario
+  if (s.task.type == TaskType::trajectory_tracking ||
+      s.task.type == TaskType::joint_trajectory_tracking) {
+    const fs::path file = io::resolve_task_file(s, loaded.directory);
+    recording = io::read_state_log(file);
+    embedded.task.file = fs::absolute(file).lexically_normal().string();
+  }
+  BuiltRun built = build_run(s, recording ? &*recording : nullptr);
+  for (const std::string& w : built.warnings) std::cerr << "skelarm: warning: " << w << '\n';
+
+  const bool show = !options.quiet && stderr_is_terminal();
+  const auto start = std::chrono::steady_clock::now();
+  built.options.progress = [&](long k, long steps) {
+    if (int sig = g_interrupted.load()) throw Interrupted("interrupted by signal " + std::to_string(sig));
+    if (!show) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed < 0.5 && k < steps) return;  // short runs stay quiet
+    std::fprintf(stderr, "\r%s%5.1f %%  (%ld/%ld steps, %.1f s)", options.progress_label.c_str(),
+                 100.0 * static_cast<double>(k) / static_cast<double>(steps), k, steps, elapsed);
+    if (k == steps) std::fputc('\n', stderr);
+  };
+  ControlledRun run = simulate_controlled(built.plant, built.initial, *built.controller, built.options);
+  *status = run.status;
+  *reason = run.reason;
+
+  StateLog& log = run.log;
+  log.extra["source_config"] = io::meta_from_toml(io::save_scenario(embedded), "scenario");
+  MetaValue& r = log.extra["run"];
+  r["duration"] = built.options.duration;
+  r["dt"] = built.options.dt;
+  r["grav_vec"] = vector_meta(built.plant.gravity());
+  r["enforce_limits"] = built.options.enforce_limits;
+  r["status"] = to_string(run.status);
+  if (run.status == RunStatus::diverged) {
+    r["diverged_at"] = run.diverged_at;
+    r["reason"] = run.reason;
+  }
+  r["limit_contacts"] = static_cast<std::int64_t>(run.limit_contacts);
+  r["ik_not_converged"] = static_cast<std::int64_t>(built.ik_health.not_converged);
+  r["ik_max_residual"] = built.ik_health.max_residual;
+  log.extra["provenance"] = provenance();
+  return std::move(log);
+}
+
+RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RunOutcome outcome;
+  std::string reason;
+  StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  StagingFolder staging(options.out);
+  try {
+    io::write_state_log(log, staging.path() / "run.sklog.npz");
+    Scenario resolved = loaded.scenario;
+    io::save_scenario(resolved, staging.path() / "scenario.toml");
+  } catch (const std::exception& e) {
+    throw OutputError(options.out.string() + ": cannot write the run's files: " + e.what());
+  }
+  staging.commit();
+
+  std::ostringstream os;
+  os << loaded.scenario.name << ": " << log.frames() << " frames";
+  if (const int tip = log.find("tip"); tip >= 0 && log.frames() > 0) {
+    if (const auto target = active_target(loaded.scenario)) {
+      const double err = (Eigen::Vector2d(log.at(tip, log.frames() - 1)) - target->pos).norm();
+      char buf[64];
+      std::snprintf(buf, sizeof buf, ", final endpoint error %.3g m", err);
+      os << buf;
+    }
+  }
+  char wall_text[32];
+  std::snprintf(wall_text, sizeof wall_text, ", %.1f ms", wall * 1e3);
+  os << wall_text << " -> " << options.out.string();
+  if (outcome.status == RunStatus::diverged) {
+    os << " (DIVERGED: " << reason << ")";
+    outcome.exit_code = 1;
+  }
+  outcome.summary = os.str();
+  return outcome;
+}
+
+}  // namespace skelarm::cli

@@ -1,0 +1,66 @@
+#pragma once
+/// @file `skelarm run`, `rerun`, `batch`, `export`, `export-config`: load → simulate → write the
+/// run's folder atomically.
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/io/scenario_file.hpp"
+#include "engine/scenario.hpp"
+#include "engine/simulate.hpp"
+#include "engine/state_log.hpp"
+
+namespace skelarm::cli {
+
+/// A run stopped by SIGINT/SIGTERM (exit code 130); nothing of it is left on disk.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The built-in default scenario (scenarios/reach.toml, compiled in).
+std::string_view default_scenario_text();
+
+/// A scenario with where it came from (for messages and relative task files).
+struct LoadedScenario {
+  Scenario scenario;
+  std::filesystem::path directory;  ///< folder relative task files are resolved against
+  std::string source;               ///< file name for messages
+};
+
+/// Load SCENARIO (or the built-in default when empty) and apply the overrides.
+LoadedScenario load_for_run(const std::optional<std::filesystem::path>& file,
+                            const io::ScenarioOverrides& overrides);
+
+/// The scenario embedded in a log ([extra.source_config]); throws UsageError when there is none.
+LoadedScenario scenario_from_log(const StateLog& log, const std::filesystem::path& log_file);
+
+struct RunOptions {
+  std::filesystem::path out;   ///< the run's own folder
+  bool quiet{false};           ///< no progress on stderr
+  bool render{true};           ///< (rendering arrives with the render issue)
+  std::string progress_label;  ///< prefix of the progress line
+};
+
+/// What a finished run reports.
+struct RunOutcome {
+  RunStatus status{RunStatus::ok};
+  std::string summary;   ///< one line: frames, final error, wall time
+  int exit_code{0};      ///< 0 ok, 1 diverged
+};
+
+/// Simulate and write run.sklog.npz and scenario.toml into `options.out`, through a temporary
+/// folder beside it that is renamed into place (a failed or interrupted run leaves nothing).
+RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options);
+
+/// The log of one simulated scenario with its metadata ([extra.source_config], [extra.run],
+/// [extra.provenance]) filled in.
+StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
+                                RunStatus* status, std::string* reason);
+
+/// Install SIGINT/SIGTERM handlers that make the next progress callback abort the run.
+void install_interrupt_handlers();
+
+}  // namespace skelarm::cli

@@ -1,0 +1,330 @@
+#include "run_subcommands.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_values.hpp"
+#include "engine/io/input_error.hpp"
+#include "engine/io/log_export.hpp"
+#include "engine/io/scenario_file.hpp"
+#include "engine/io/statelog_file.hpp"
+#include "run_command.hpp"
+
+namespace skelarm::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunArgs {
+  std::string scenario, out, controller, task, initial, pose;
+  bool no_render{false}, quiet{false};
+};
+
+struct LogArgs {
+  std::string log, out, format, file, channels;
+  int stride{1};
+  bool quiet{false};
+};
+
+struct BatchArgs {
+  std::vector<std::string> scenarios, controllers;
+  std::string out{"out/batch"};
+  int jobs{0};
+  bool quiet{false};
+};
+
+std::vector<double> parse_pose(const std::string& text) {
+  std::vector<double> v;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      throw UsageError("--pose: expected comma-separated angles in degrees, got \"" + text + "\"");
+    }
+  }
+  return v;
+}
+
+io::ScenarioOverrides overrides_of(const RunArgs& a) {
+  io::ScenarioOverrides o;
+  if (!a.controller.empty()) o.controller = a.controller;
+  if (!a.task.empty()) o.task = a.task;
+  if (!a.initial.empty()) o.initial = a.initial;
+  if (!a.pose.empty()) o.pose_deg = parse_pose(a.pose);
+  return o;
+}
+
+int finish(const RunOutcome& r, bool quiet) {
+  if (!quiet || r.exit_code != 0) std::cerr << r.summary << '\n';
+  return r.exit_code;
+}
+
+int run_command(const RunArgs& a) {
+  const std::optional<fs::path> file =
+      a.scenario.empty() ? std::nullopt : std::optional<fs::path>(a.scenario);
+  const LoadedScenario loaded = load_for_run(file, overrides_of(a));
+  RunOptions o;
+  o.out = a.out.empty() ? fs::path("out") / loaded.scenario.name : fs::path(a.out);
+  o.quiet = a.quiet;
+  o.render = !a.no_render;
+  return finish(run_and_write(loaded, o), a.quiet);
+}
+
+StateLog read_log(const std::string& path) { return io::read_state_log(path); }
+
+int rerun_command(const LogArgs& a) {
+  const StateLog log = read_log(a.log);
+  const LoadedScenario loaded = scenario_from_log(log, a.log);
+  RunOptions o;
+  o.out = a.out.empty() ? fs::path("out") / (loaded.scenario.name + "-rerun") : fs::path(a.out);
+  o.quiet = a.quiet;
+  return finish(run_and_write(loaded, o), a.quiet);
+}
+
+int export_config_command(const LogArgs& a) {
+  const StateLog log = read_log(a.log);
+  const LoadedScenario loaded = scenario_from_log(log, a.log);
+  try {
+    io::save_scenario(loaded.scenario, a.file);
+  } catch (const std::exception& e) {
+    throw OutputError(a.file + ": cannot write the scenario: " + e.what());
+  }
+  return 0;
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> names;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ','))
+    if (!item.empty()) names.push_back(item);
+  return names;
+}
+
+int export_command(const LogArgs& a) {
+  StateLog log = read_log(a.log);
+  if (a.stride != 1 || !a.channels.empty()) {
+    try {
+      log = decimate(log, a.stride, split_names(a.channels));
+    } catch (const std::exception& e) {
+      throw UsageError(a.log + ": " + e.what());
+    }
+  }
+  if (a.format == "sklog") {
+    if (a.file.empty() || a.file == "-")
+      throw UsageError("export --format sklog needs -o FILE.sklog.npz");
+    log.created_at.clear();  // stamped anew: this is a new file
+    try {
+      io::write_state_log(log, a.file);
+    } catch (const std::exception& e) {
+      throw OutputError(a.file + ": " + e.what());
+    }
+    return 0;
+  }
+  auto write = [&](std::ostream& out) {
+    if (a.format == "csv")
+      io::export_csv(log, out);
+    else
+      io::export_json(log, out);
+  };
+  if (a.file.empty() || a.file == "-") {
+    write(std::cout);
+    std::cout.flush();
+    if (!std::cout) throw OutputError("cannot write to standard output");
+    return 0;
+  }
+  // Atomic: a temporary file beside the target, then rename.
+  const fs::path target(a.file), tmp = target.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw OutputError(a.file + ": cannot open for writing");
+    write(out);
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw OutputError(a.file + ": write failed");
+    }
+  }
+  fs::rename(tmp, target);
+  return 0;
+}
+
+// One job of a batch: a scenario file with an optional controller override.
+struct BatchJob {
+  fs::path scenario;
+  std::optional<fs::path> controller;
+  std::string folder;
+};
+
+int batch_command(const BatchArgs& a) {
+  std::vector<BatchJob> jobs;
+  for (const std::string& s : a.scenarios) {
+    const std::string stem = fs::path(s).stem().string();
+    if (a.controllers.empty()) {
+      jobs.push_back({s, std::nullopt, stem});
+      continue;
+    }
+    for (const std::string& c : a.controllers)
+      jobs.push_back({s, fs::path(c), stem + "-" + fs::path(c).stem().string()});
+  }
+  // Load everything first: a bad input stops the batch before anything runs or is written.
+  std::vector<LoadedScenario> loaded;
+  for (const BatchJob& j : jobs) {
+    io::ScenarioOverrides o;
+    o.controller = j.controller;
+    loaded.push_back(load_for_run(j.scenario, o));
+  }
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (jobs[i].folder == jobs[k].folder)
+        throw UsageError("batch: two runs would write " + (fs::path(a.out) / jobs[i].folder).string() +
+                         " (give each scenario a distinct file name)");
+
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned workers = static_cast<unsigned>(
+      std::min<std::size_t>(a.jobs > 0 ? static_cast<unsigned>(a.jobs) : hw, jobs.size()));
+  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<int> codes(jobs.size(), 0);
+  std::vector<std::string> errors(jobs.size());
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+      RunOptions o;
+      o.out = fs::path(a.out) / jobs[i].folder;
+      o.quiet = true;
+      try {
+        const RunOutcome r = run_and_write(loaded[i], o);
+        codes[i] = r.exit_code;
+        std::lock_guard lock(print);
+        ++done;
+        if (!a.quiet || r.exit_code != 0)
+          std::cerr << "[" << done << "/" << jobs.size() << "] " << r.summary << '\n';
+      } catch (const OutputError& e) {
+        codes[i] = 3;
+        errors[i] = e.what();
+      } catch (const std::exception& e) {
+        codes[i] = 2;
+        errors[i] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < workers; ++w) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  int code = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!errors[i].empty()) std::cerr << "skelarm: " << jobs[i].folder << ": " << errors[i] << '\n';
+    code = std::max(code, codes[i]);
+  }
+  return code;
+}
+
+void add_run_options(CLI::App* sub, RunArgs& a) {
+  sub->add_option("--out", a.out, "the run's own folder (default out/<scenario name>/)")
+      ->type_name("DIR");
+  sub->add_option("--controller", a.controller, "TOML file whose [controller] replaces the scenario's")
+      ->type_name("FILE");
+  sub->add_option("--task", a.task, "TOML file whose [task] replaces the scenario's")->type_name("FILE");
+  sub->add_option("--initial", a.initial, "TOML file whose [initial] replaces the scenario's")
+      ->type_name("FILE");
+  sub->add_option("--pose", a.pose, "initial joint angles in degrees, comma-separated")
+      ->type_name("A1,...,An");
+  sub->add_flag("--no-render", a.no_render, "skip the pictures");
+  sub->add_flag("--quiet", a.quiet, "no progress or summary on stderr");
+}
+
+}  // namespace
+
+int run_default() {
+  install_interrupt_handlers();
+  return run_command(RunArgs{});
+}
+
+std::function<int()> add_run_subcommands(CLI::App& app) {
+  auto ra = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand(
+      "run", "Simulate a scenario and write its folder: run.sklog.npz, scenario.toml");
+  run->add_option("SCENARIO", ra->scenario, "scenario TOML file (default: the built-in reach.toml)")
+      ->type_name("FILE");
+  add_run_options(run, *ra);
+  run->footer(
+      "Example:\n  skelarm run scenarios/reach.toml --controller my_gains.toml --pose=30,60 "
+      "--out out/try1\nOutput goes to a temporary folder beside DIR and is renamed into place.");
+
+  auto rr = std::make_shared<LogArgs>();
+  CLI::App* rerun = app.add_subcommand(
+      "rerun", "Run again the scenario embedded in a .sklog.npz ([extra.source_config])");
+  rerun->add_option("LOG", rr->log, ".sklog.npz file")->type_name("FILE")->required();
+  rerun->add_option("--out", rr->out, "the run's folder (default out/<name>-rerun/)")->type_name("DIR");
+  rerun->add_flag("--quiet", rr->quiet, "no progress or summary on stderr");
+  rerun->footer("Example:\n  skelarm rerun out/reach/run.sklog.npz --out out/reach-again");
+
+  auto ec = std::make_shared<LogArgs>();
+  CLI::App* export_config = app.add_subcommand(
+      "export-config", "Write the scenario embedded in a log as an editable TOML file");
+  export_config->add_option("LOG", ec->log, ".sklog.npz file")->type_name("FILE")->required();
+  export_config->add_option("-o,--output", ec->file, "TOML file to write")->type_name("FILE")->required();
+  export_config->footer("Example:\n  skelarm export-config out/reach/run.sklog.npz -o mine.toml");
+
+  auto ex = std::make_shared<LogArgs>();
+  ex->format = "csv";
+  CLI::App* exp = app.add_subcommand(
+      "export", "A log's channels as CSV or JSON, or a decimated log (e.g. a demonstration)");
+  exp->add_option("LOG", ex->log, ".sklog.npz file")->type_name("FILE")->required();
+  exp->add_option("--format", ex->format, "csv (default), json, or sklog (a .sklog.npz)")
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"csv", "json", "sklog"}));
+  exp->add_option("-o,--output", ex->file, "file to write (default: standard output)")->type_name("FILE");
+  exp->add_option("--stride", ex->stride, "keep every N-th frame (and the last)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  exp->add_option("--channels", ex->channels, "keep only these channels")->type_name("A,B,...");
+  exp->footer(
+      "Examples:\n  skelarm export out/reach/run.sklog.npz --format csv -o reach.csv\n"
+      "  skelarm export out/reach/run.sklog.npz --format sklog --stride 10 --channels q,tip "
+      "-o demo.sklog.npz");
+
+  auto ba = std::make_shared<BatchArgs>();
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Run many scenarios (or one scenario x several controllers) in parallel");
+  batch->add_option("SCENARIO", ba->scenarios, "scenario TOML files")->type_name("FILE")->required();
+  batch->add_option("--out", ba->out, "parent folder: one subfolder per run (default out/batch)")
+      ->type_name("DIR");
+  batch->add_option("--jobs", ba->jobs, "parallel runs (default: one per core)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  batch->add_option("--controller", ba->controllers,
+                    "controller files; each scenario runs once with each (repeatable)")
+      ->type_name("FILE");
+  batch->add_flag("--quiet", ba->quiet, "only failures on stderr");
+  batch->footer(
+      "Example:\n  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml "
+      "--jobs 2 --out out/compare");
+
+  return [=]() -> int {
+    install_interrupt_handlers();
+    if (run->parsed()) return run_command(*ra);
+    if (rerun->parsed()) return rerun_command(*rr);
+    if (export_config->parsed()) return export_config_command(*ec);
+    if (exp->parsed()) return export_command(*ex);
+    if (batch->parsed()) return batch_command(*ba);
+    return -1;
+  };
+}
+
+}  // namespace skelarm::cli
