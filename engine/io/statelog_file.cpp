@@ -1,5 +1,7 @@
 #include "engine/io/statelog_file.hpp"
 
+#include "engine/io/atomic_file.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 #include <zip.h>
@@ -183,60 +185,6 @@ std::vector<Member> unzip_members(std::span<const std::uint8_t> bytes, const std
     members.push_back(std::move(m));
   }
   return members;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Atomic file output
-
-[[noreturn]] void write_failure(const fs::path& path, int error) {
-  throw fs::filesystem_error("cannot write state log", path,
-                             std::error_code(error, std::generic_category()));
-}
-
-/// Write `bytes` to a new temporary file beside `path`, flush it to disk and rename it over
-/// `path`; on any failure the temporary file is removed and `path` is untouched.
-void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes) {
-  if (!path.has_filename()) write_failure(path, EISDIR);
-  static std::atomic<unsigned long> counter{0};
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  fs::path tmp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    // A hidden name beside the target: ".run.sklog.npz.tmp-<pid>-<n>".
-    std::string name(1, '.');
-    name.append(path.filename().string());
-    name.append(".tmp-");
-    name.append(std::to_string(::getpid()));
-    name.push_back('-');
-    name.append(std::to_string(counter++));
-    tmp = dir / name;
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) write_failure(path, errno);
-  auto fail = [&](int error) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    write_failure(path, error);
-  };
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail(n < 0 ? errno : EIO);
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail(errno);
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(tmp.c_str());
-    write_failure(path, error);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(tmp.c_str());
-    write_failure(path, error);
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -475,7 +423,7 @@ std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log) {
 
 void write_state_log(const StateLog& log, const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = write_state_log_bytes(log);
-  write_file_atomically(path, bytes);
+  write_file_atomically(path, bytes, "state log");
 }
 
 void write_state_log(const StateLog& log, std::ostream& out) {
