@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_values.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/log_export.hpp"
 #include "engine/io/scenario_file.hpp"
@@ -147,20 +148,13 @@ int export_command(const LogArgs& a) {
     if (!std::cout) throw OutputError("cannot write to standard output");
     return 0;
   }
-  // Atomic: a temporary file beside the target, then rename.
-  const fs::path target(a.file), tmp = target.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw OutputError(a.file + ": cannot open for writing");
-    write(out);
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw OutputError(a.file + ": write failed");
-    }
+  std::ostringstream text;
+  write(text);
+  try {
+    io::write_file_atomically(a.file, text.str(), "the export");
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
   }
-  fs::rename(tmp, target);
   return 0;
 }
 
