@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKELARM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SKELARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(SKELARM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SKELARM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 # Every dependency is a Debian 12 package; nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -31,6 +32,9 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(tools)
+if(SKELARM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(SKELARM_BUILD_TESTS)
   enable_testing()

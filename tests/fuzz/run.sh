@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Bounded fuzzing step for CI: build the libFuzzer configuration (clang) and run each target
+# for a fixed time on a temporary copy of its seed corpus (the repository is not modified).
+# Exits non-zero when the build fails or any target reports a crash, a sanitizer finding, a
+# timeout or an out-of-memory; the reproducing input is kept in the artifact folder.
+#
+# Environment (all optional):
+#   SKELARM_FUZZ_BUILD_DIR  build folder               (default: <repo>/build-fuzz)
+#   SKELARM_FUZZ_TIME       seconds per target         (default: 60)
+#   SKELARM_FUZZ_JOBS       build parallelism          (default: 2)
+#   SKELARM_FUZZ_ARTIFACTS  where reproducers go       (default: <build dir>/fuzz-artifacts)
+#   SKELARM_FUZZ_TARGETS    targets to run             (default: "scenario npz")
+#   SKELARM_FUZZ_PARALLEL   1: run the targets at once (default), 0: one after the other
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${SKELARM_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+seconds="${SKELARM_FUZZ_TIME:-60}"
+jobs="${SKELARM_FUZZ_JOBS:-2}"
+artifacts="${SKELARM_FUZZ_ARTIFACTS:-$build/fuzz-artifacts}"
+targets="${SKELARM_FUZZ_TARGETS:-scenario npz}"
+parallel="${SKELARM_FUZZ_PARALLEL:-1}"
+
+echo "== fuzz build ($build)"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DSKELARM_FUZZ=ON \
+  -DSKELARM_BUILD_TESTS=OFF -DSKELARM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+build_targets=()
+for t in $targets; do build_targets+=("${t}_fuzz"); done
+cmake --build "$build" -j "$jobs" --target "${build_targets[@]}"
+
+# Readable stack traces when llvm-symbolizer is installed; leaks are findings too.
+if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ]; then
+  for s in llvm-symbolizer llvm-symbolizer-14 /usr/lib/llvm-14/bin/llvm-symbolizer; do
+    if command -v "$s" >/dev/null 2>&1; then export ASAN_SYMBOLIZER_PATH="$(command -v "$s")"; break; fi
+  done
+fi
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/skelarm-fuzz.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$artifacts"
+
+# One target: fuzz a copy of its corpus; the exit status is libFuzzer's (0: no finding).
+fuzz() {
+  local t="$1"
+  mkdir -p "$work/$t"
+  cp "$here/corpus/$t/"* "$work/$t/"
+  # libFuzzer adds inputs to the corpus copy and writes reproducers under $artifacts only.
+  (cd "$work" && exec "$build/tests/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=5 \
+     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/${t}-" "$work/$t") \
+    >"$work/$t.log" 2>&1
+}
+
+declare -A status
+if [ "$parallel" = 1 ]; then
+  echo "== fuzzing ${targets// /, } for ${seconds} s (in parallel)"
+  declare -A pids
+  for t in $targets; do fuzz "$t" & pids[$t]=$!; done
+  for t in $targets; do if wait "${pids[$t]}"; then status[$t]=0; else status[$t]=$?; fi; done
+else
+  for t in $targets; do
+    echo "== fuzzing $t for ${seconds} s"
+    if fuzz "$t"; then status[$t]=0; else status[$t]=$?; fi
+  done
+fi
+
+failed=()
+for t in $targets; do
+  if [ "${status[$t]}" = 0 ]; then
+    echo "== ${t}_fuzz: no findings" \
+         "($(grep -m1 -oE 'number_of_executed_units: *[0-9]+' "$work/$t.log" | grep -oE '[0-9]+$') inputs," \
+         "peak RSS $(grep -m1 -oE 'peak_rss_mb: *[0-9]+' "$work/$t.log" | grep -oE '[0-9]+$') MB)"
+  else
+    echo "!! ${t}_fuzz FAILED (exit status ${status[$t]}); the end of its output:"
+    tail -n 80 "$work/$t.log"
+    ls -l "$artifacts" | grep -F "${t}-" || true
+    failed+=("$t")
+  fi
+done
+
+if [ "${#failed[@]}" -ne 0 ]; then
+  echo "== fuzzing found problems in: ${failed[*]} (reproducers in $artifacts;" \
+       "re-run one with: $build/tests/fuzz/<target>_fuzz <file>)"
+  exit 1
+fi
+echo "== fuzzing: no findings"
