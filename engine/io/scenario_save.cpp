@@ -14,6 +14,8 @@
 
 #include "engine/io/scenario_file.hpp"
 
+#include "engine/io/atomic_file.hpp"
+
 namespace skelarm::io {
 namespace {
 
@@ -284,47 +286,6 @@ void write_controller(Writer& w, const ControllerSpec& c) {
   w.key("inertia_scale", number(c.inertia_scale));
 }
 
-void write_atomically(const std::string& text, const fs::path& file) {
-  static std::atomic<unsigned> counter{0};
-  const auto error = [&](int err, const char* what) {
-    return fs::filesystem_error(std::string("save_scenario: ") + what, file,
-                                std::error_code(err, std::generic_category()));
-  };
-  fs::path dir = file.parent_path();
-  if (dir.empty()) dir = ".";
-  int fd = -1;
-  fs::path tmp;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    tmp = dir / ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                 std::to_string(counter++));
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) throw error(errno, "cannot create a temporary file");
-  }
-  if (fd < 0) throw error(EEXIST, "cannot create a temporary file");
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw error(err, "cannot write");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw error(err, "cannot write");
-  }
-  if (::rename(tmp.c_str(), file.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw error(err, "cannot replace the file");
-  }
-}
-
 }  // namespace
 
 std::string save_scenario(const Scenario& s) {
@@ -364,7 +325,7 @@ std::string save_scenario(const Scenario& s) {
 }
 
 void save_scenario(const Scenario& s, const fs::path& file) {
-  write_atomically(save_scenario(s), file);
+  write_file_atomically(file, save_scenario(s), "scenario");
 }
 
 }  // namespace skelarm::io
