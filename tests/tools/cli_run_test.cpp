@@ -170,3 +170,39 @@ TEST_CASE("every subcommand's help has an example", "[cli][help]") {
     CHECK_THAT(r.out, Catch::Contains("Example"));
   }
 }
+
+TEST_CASE("every example scenario runs", "[cli][scenarios]") {
+  const fs::path dir = fresh_dir("all_scenarios");
+  std::vector<std::string> args{"batch"};
+  for (const auto& e : fs::directory_iterator(fs::path(SKELARM_SOURCE_DIR) / "scenarios"))
+    if (e.path().extension() == ".toml") args.push_back(e.path().string());
+  const std::vector<std::string> files(args.begin() + 1, args.end());
+  REQUIRE(files.size() >= 12);
+  args.insert(args.end(), {"--jobs", "2", "--out", "all", "--quiet"});
+  const auto r = test::run_skelarm(args, dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  for (const std::string& f : files) CHECK(fs::exists(dir / "all" / fs::path(f).stem() / "run.sklog.npz"));
+}
+
+TEST_CASE("the reference implementation's recording drives a tracking task", "[cli][scenarios]") {
+  const fs::path demo = test::reference_path("demo_recording.sklog.npz");
+  if (!fs::exists(demo)) {
+    WARN("reference recording absent: skipped");
+    return;
+  }
+  const fs::path dir = fresh_dir("reference_demo");
+  std::string text = test::read_text(scenario_path("demo_tracking.toml"));
+  const std::string from = "file = \"data/demo.sklog.npz\"";
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), "file = \"" + demo.string() + "\"");
+  std::ofstream(dir / "ref_demo.toml") << text;
+  const auto r = test::run_skelarm({"run", "ref_demo.toml", "--quiet"}, dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const StateLog log = io::read_state_log(dir / "out/ref_demo/run.sklog.npz");
+  // The recording is the reference reach: tracking it ends at the reach target.
+  const auto tip = log.at(log.index("tip"), log.frames() - 1);
+  CHECK((Eigen::Vector2d(tip) - Eigen::Vector2d(0.55, 1.21)).norm() < 1e-3);
+}
