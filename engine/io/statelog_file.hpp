@@ -60,7 +60,7 @@ struct NpzMember {
   bool operator==(const NpzMember&) const = default;
 };
 
-/// A zip archive of `members` in the given order, deflate-compressed (method 8, zlib level 6),
+/// A zip archive of `members` in the given order, deflate-compressed (method 8, zlib level 1),
 /// every time stamp 1980-01-01 00:00 and mode 0644: identical input gives identical bytes.
 std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members);
 /// The members of a zip archive in archive order, each fully decompressed and checked (CRC,
