@@ -87,6 +87,14 @@ MetaValue provenance() {
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
+// The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative
+// recording path made absolute, so the copy runs from wherever it is.
+Scenario portable_scenario(const LoadedScenario& loaded) {
+  Scenario s = loaded.scenario;
+  io::make_task_file_absolute(s, fs::absolute(loaded.directory));
+  return s;
+}
+
 }  // namespace
 
 void install_interrupt_handlers() {
@@ -133,13 +141,9 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
                                 RunStatus* status, std::string* reason) {
   const Scenario& s = loaded.scenario;
   std::optional<StateLog> recording;
-  Scenario embedded = s;  // what [extra.source_config] holds: the resolved scenario
   if (s.task.type == TaskType::trajectory_tracking ||
-      s.task.type == TaskType::joint_trajectory_tracking) {
-    const fs::path file = io::resolve_task_file(s, loaded.directory);
-    recording = io::read_state_log(file);
-    embedded.task.file = fs::absolute(file).lexically_normal().string();
-  }
+      s.task.type == TaskType::joint_trajectory_tracking)
+    recording = io::read_state_log(io::resolve_task_file(s, loaded.directory));
   BuiltRun built = build_run(s, recording ? &*recording : nullptr);
   for (const std::string& w : built.warnings) std::cerr << "skelarm: warning: " << w << '\n';
 
@@ -160,7 +164,8 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
   *reason = run.reason;
 
   StateLog& log = run.log;
-  log.extra["source_config"] = io::meta_from_toml(io::save_scenario(embedded), "scenario");
+  log.extra["source_config"] =
+      io::meta_from_toml(io::save_scenario(portable_scenario(loaded)), "scenario");
   MetaValue& r = log.extra["run"];
   r["duration"] = built.options.duration;
   r["dt"] = built.options.dt;
@@ -188,8 +193,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   StagingFolder staging(options.out);
   try {
     io::write_state_log(log, staging.path() / "run.sklog.npz");
-    Scenario resolved = loaded.scenario;
-    io::save_scenario(resolved, staging.path() / "scenario.toml");
+    io::save_scenario(portable_scenario(loaded), staging.path() / "scenario.toml");
   } catch (const std::exception& e) {
     throw OutputError(options.out.string() + ": cannot write the run's files: " + e.what());
   }

@@ -1,20 +1,13 @@
 // save_scenario: the fully resolved scenario as TOML (see scenario_file.hpp). Every key is
 // written with the name the loader reads, so that load(save(s)) == s.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <system_error>
-
-#include "engine/io/scenario_file.hpp"
 
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/scenario_file.hpp"
 
 namespace skelarm::io {
 namespace {
