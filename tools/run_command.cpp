@@ -91,7 +91,8 @@ bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 // recording path made absolute, so the copy runs from wherever it is.
 Scenario portable_scenario(const LoadedScenario& loaded) {
   Scenario s = loaded.scenario;
-  io::make_task_file_absolute(s, fs::absolute(loaded.directory));
+  io::make_task_file_absolute(
+      s, loaded.directory.empty() ? fs::current_path() : fs::absolute(loaded.directory));
   return s;
 }
 

@@ -29,9 +29,10 @@ void check_utf8(std::string_view s, const std::string& where) {
   }
 }
 
-/// A TOML basic string with the escapes TOML requires (quote, backslash, control characters).
-std::string quoted(std::string_view s, const std::string& where) {
-  check_utf8(s, where);
+}  // namespace
+
+std::string toml_string(std::string_view s) {
+  (void)utf8_to_utf32(s);  // throws std::invalid_argument when s is not UTF-8
   std::string out = "\"";
   for (const char c : s) {
     const auto u = static_cast<unsigned char>(c);
@@ -69,6 +70,13 @@ std::string quoted(std::string_view s, const std::string& where) {
     }
   }
   return out + '"';
+}
+
+namespace {
+
+std::string quoted(std::string_view s, const std::string& where) {
+  check_utf8(s, where);
+  return toml_string(s);
 }
 
 bool is_bare_key(std::string_view key) {

@@ -26,6 +26,10 @@ std::string meta_to_toml(const MetaValue& root);
 /// syntax error.
 MetaValue meta_from_toml(std::string_view text, const std::string& source_name);
 
+/// A TOML basic string with the escapes TOML requires (quote, backslash, control characters).
+/// Throws std::invalid_argument when `s` is not UTF-8.
+std::string toml_string(std::string_view s);
+
 /// The TOML spelling of a double used by meta_to_toml ("0.1", "1.0", "1e-05", "-inf").
 std::string toml_double(double v);
 

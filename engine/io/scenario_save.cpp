@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/meta_toml.hpp"
 #include "engine/io/scenario_file.hpp"
 
 namespace skelarm::io {
@@ -16,15 +17,7 @@ namespace fs = std::filesystem;
 
 /// A double that TOML reads back as exactly `v`: the shortest round-trip digits, with ".0"
 /// added when they would otherwise read as an integer ("200" → "200.0").
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string out(buf, res.ptr);
-  if (out.find_first_of(".e") == std::string::npos) out += ".0";
-  return out;
-}
+std::string number(double v) { return toml_double(v); }
 
 std::string integer(long long v) {
   return std::to_string(v);
@@ -34,79 +27,14 @@ std::string boolean(bool v) {
   return v ? "true" : "false";
 }
 
-/// Whether `s` is valid UTF-8 (TOML documents must be).
-bool valid_utf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t len = 0;
-    unsigned min = 0;
-    unsigned cp = 0;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xE0) == 0xC0) {
-      len = 2, min = 0x80, cp = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      len = 3, min = 0x800, cp = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      len = 4, min = 0x10000, cp = c & 0x07;
-    } else {
-      return false;
-    }
-    if (i + len > s.size()) return false;
-    for (std::size_t k = 1; k < len; ++k) {
-      const auto cc = static_cast<unsigned char>(s[i + k]);
-      if ((cc & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (cc & 0x3F);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    i += len;
-  }
-  return true;
-}
-
 /// A TOML basic string. `what` names the value in the error for a string that is not UTF-8.
 std::string string(std::string_view s, std::string_view what) {
-  if (!valid_utf8(s))
+  try {
+    return toml_string(s);
+  } catch (const std::invalid_argument&) {
     throw std::invalid_argument("save_scenario: " + std::string(what) +
                                 " is not valid UTF-8, which TOML cannot hold");
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7F) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(c));
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
   }
-  return out + '"';
 }
 
 std::string list(const std::vector<double>& v) {
