@@ -1,4 +1,5 @@
 #include "engine/arm_model.hpp"
+#include "engine/text.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -7,17 +8,10 @@
 namespace skelarm {
 namespace {
 
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 void require(bool ok, int link, const char* what, double value, const char* expected) {
   if (ok) return;
   throw std::invalid_argument("link " + std::to_string(link + 1) + ": " + what + " must be " +
-                              expected + ", got " + full(value));
+                              expected + ", got " + format_number(value));
 }
 
 }  // namespace
@@ -26,7 +20,7 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
     : base_length_(base_length), links_(std::move(links)), gravity_(gravity) {
   if (links_.empty()) throw std::invalid_argument("arm: at least one link is required, got 0");
   if (!std::isfinite(base_length_))
-    throw std::invalid_argument("arm: base_length must be finite, got " + full(base_length_));
+    throw std::invalid_argument("arm: base_length must be finite, got " + format_number(base_length_));
   if (!gravity_.allFinite()) throw std::invalid_argument("arm: gravity must be finite");
   q_min_.resize(dof());
   q_max_.resize(dof());
@@ -37,13 +31,13 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
     require(std::isfinite(l.inertia) && l.inertia >= 0, i, "inertia", l.inertia, ">= 0");
     if (!l.com.allFinite())
       throw std::invalid_argument("link " + std::to_string(i + 1) + ": com must be finite, got [" +
-                                  full(l.com.x()) + ", " + full(l.com.y()) + "]");
+                                  format_number(l.com.x()) + ", " + format_number(l.com.y()) + "]");
     require(!std::isnan(l.q_min), i, "q_min", l.q_min, "a number");
     require(!std::isnan(l.q_max), i, "q_max", l.q_max, "a number");
     if (!(l.q_min <= l.q_max))
       throw std::invalid_argument("link " + std::to_string(i + 1) +
-                                  ": limits must satisfy min <= max, got [" + full(l.q_min) + ", " +
-                                  full(l.q_max) + "]");
+                                  ": limits must satisfy min <= max, got [" + format_number(l.q_min) + ", " +
+                                  format_number(l.q_max) + "]");
     q_min_[i] = l.q_min;
     q_max_[i] = l.q_max;
   }
@@ -64,7 +58,7 @@ ArmModel ArmModel::scaled(double mass_scale, double inertia_scale) const {
   if (!(mass_scale >= 0) || !(inertia_scale >= 0) || !std::isfinite(mass_scale) ||
       !std::isfinite(inertia_scale))
     throw std::invalid_argument("arm: mass_scale and inertia_scale must be finite and >= 0, got " +
-                                full(mass_scale) + " and " + full(inertia_scale));
+                                format_number(mass_scale) + " and " + format_number(inertia_scale));
   std::vector<Link> links = links_;
   for (Link& l : links) {
     l.mass *= mass_scale;

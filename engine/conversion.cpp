@@ -1,4 +1,5 @@
 #include "engine/conversion.hpp"
+#include "engine/text.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -13,13 +14,6 @@ namespace {
 // Upper bound on the samples of one reference: 10⁷ samples of a 7-joint arm are ~1.7 GB.
 constexpr double kMaxIntervals = 1e7;
 
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 // Python's round(): to the nearest integer, halves to the even neighbour.
 double round_half_even(double x) {
   const double r = std::round(x);  // halves away from zero
@@ -31,7 +25,7 @@ void require_finite_positive(const char* function, const char* name, double valu
                              const char* unit) {
   if (std::isfinite(value) && value > 0.0) return;
   throw std::invalid_argument(std::string(function) + ": " + name + " must be finite and > 0 " +
-                              unit + ", got " + full(value));
+                              unit + ", got " + format_number(value));
 }
 
 std::vector<double> sample_times(const char* function, double duration, double sample_dt) {
@@ -41,8 +35,8 @@ std::vector<double> sample_times(const char* function, double duration, double s
   if (!(intervals >= 1.0) || !(intervals <= kMaxIntervals))
     throw std::invalid_argument(std::string(function) + ": duration / sample_dt must round to 1.." +
                                 std::to_string(static_cast<long>(kMaxIntervals)) +
-                                " intervals, got " + full(intervals) + " (duration " +
-                                full(duration) + " s, sample_dt " + full(sample_dt) + " s)");
+                                " intervals, got " + format_number(intervals) + " (duration " +
+                                format_number(duration) + " s, sample_dt " + format_number(sample_dt) + " s)");
   // numpy.linspace: y = arange(num)·step + start, then y[-1] = stop.
   const auto steps = static_cast<std::size_t>(intervals);
   const double step = duration / intervals;
@@ -97,7 +91,7 @@ SampledJointReference resolved_rate_joint_reference(const ArmModel& model,
   require_finite_positive(kName, "damping", damping, "m²");
   if (!(std::isfinite(k_task) && k_task >= 0.0))
     throw std::invalid_argument(std::string(kName) + ": k_task must be finite and >= 0 1/s, got " +
-                                full(k_task));
+                                format_number(k_task));
   std::vector<double> times = sample_times(kName, duration, sample_dt);
   const auto samples = static_cast<Eigen::Index>(times.size());
 

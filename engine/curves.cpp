@@ -1,4 +1,5 @@
 #include "engine/curves.hpp"
+#include "engine/text.hpp"
 
 #include <array>
 #include <cmath>
@@ -11,13 +12,6 @@
 namespace skelarm {
 namespace {
 
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 constexpr std::array<std::pair<std::string_view, CurveType>, 5> kCurves{{
     {"circle", CurveType::circle},
     {"ellipse", CurveType::ellipse},
@@ -29,7 +23,7 @@ constexpr std::array<std::pair<std::string_view, CurveType>, 5> kCurves{{
 void require_positive(const CurveParams& params, const char* name, double value) {
   if (std::isfinite(value) && value > 0) return;
   throw std::invalid_argument(std::string(to_string(params.type)) + ": " + name +
-                              " must be finite and > 0, got " + full(value));
+                              " must be finite and > 0, got " + format_number(value));
 }
 
 }  // namespace
@@ -79,10 +73,10 @@ CurveParams default_curve_params(CurveType type) {
 }
 
 std::string to_string(const CurveParams& params) {
-  return std::string(to_string(params.type)) + "{center (" + full(params.center.x()) + ", " +
-         full(params.center.y()) + "), radius " + full(params.radius) + ", a " + full(params.a) +
-         ", b " + full(params.b) + ", phase " + full(params.phase) + ", k " + full(params.k) +
-         ", period " + full(params.period) + "}";
+  return std::string(to_string(params.type)) + "{center (" + format_number(params.center.x()) + ", " +
+         format_number(params.center.y()) + "), radius " + format_number(params.radius) + ", a " + format_number(params.a) +
+         ", b " + format_number(params.b) + ", phase " + format_number(params.phase) + ", k " + format_number(params.k) +
+         ", period " + format_number(params.period) + "}";
 }
 
 PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
@@ -92,8 +86,8 @@ PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
                                 std::to_string(static_cast<int>(params_.type)));
   require_positive(params_, "period", params_.period);
   if (!params_.center.allFinite())
-    throw std::invalid_argument(who + ": center must be finite, got (" + full(params_.center.x()) +
-                                ", " + full(params_.center.y()) + ")");
+    throw std::invalid_argument(who + ": center must be finite, got (" + format_number(params_.center.x()) +
+                                ", " + format_number(params_.center.y()) + ")");
   switch (params_.type) {
     case CurveType::circle:
       require_positive(params_, "radius", params_.radius);
@@ -112,12 +106,12 @@ PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
     case CurveType::rose:
       require_positive(params_, "a", params_.a);
       if (!(std::isfinite(params_.k) && params_.k >= 1 && std::floor(params_.k) == params_.k))
-        throw std::invalid_argument(who + ": k must be a positive integer, got " + full(params_.k));
+        throw std::invalid_argument(who + ": k must be a positive integer, got " + format_number(params_.k));
       break;
   }
   if ((params_.type == CurveType::circle || params_.type == CurveType::ellipse) &&
       !std::isfinite(params_.phase))
-    throw std::invalid_argument(who + ": phase must be finite, got " + full(params_.phase));
+    throw std::invalid_argument(who + ": phase must be finite, got " + format_number(params_.phase));
   omega_ = 2.0 * std::numbers::pi / params_.period;
 }
 

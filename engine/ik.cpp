@@ -1,4 +1,5 @@
 #include "engine/ik.hpp"
+#include "engine/text.hpp"
 
 #include <algorithm>
 #include <array>
@@ -20,13 +21,6 @@ constexpr std::array<MethodName, 5> kMethods{{{IkMethod::lm_sugihara, "lm_sugiha
                                               {IkMethod::sr_inverse, "sr_inverse"},
                                               {IkMethod::pseudoinverse, "pseudoinverse"},
                                               {IkMethod::nr, "nr"}}};
-
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 // Solves A x = b in place (x overwrites b, A its LU factors) by Gaussian elimination with
 // partial pivoting in the order of LAPACK's getrf/getrs. Returns false when a pivot is exactly
@@ -76,7 +70,7 @@ bool lu_solve_in_place(Matrix& a, Vector& b) {
 void require_non_negative(const char* name, double value) {
   if (!(value >= 0.0))
     throw std::invalid_argument(std::string("IkOptions.") + name + " must be >= 0, got " +
-                                full(value));
+                                format_number(value));
 }
 
 }  // namespace
@@ -135,7 +129,7 @@ void validate(const IkOptions& options) {
   require_non_negative("damping", options.damping);
   if (!(options.step_scale > 0.0) || !std::isfinite(options.step_scale))
     throw std::invalid_argument("IkOptions.step_scale must be finite and > 0, got " +
-                                full(options.step_scale));
+                                format_number(options.step_scale));
   bool known = false;
   for (const MethodName& m : kMethods)
     known = known || m.method == options.method;
@@ -160,8 +154,8 @@ const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
   check_size("q0", q0.size(), n);
   if (!q0.allFinite()) throw std::invalid_argument("IK: q0 must be finite");
   if (!target.allFinite())
-    throw std::invalid_argument("IK: target must be finite, got (" + full(target.x()) + ", " +
-                                full(target.y()) + ")");
+    throw std::invalid_argument("IK: target must be finite, got (" + format_number(target.x()) + ", " +
+                                format_number(target.y()) + ")");
   validate(options);
   if (options.method == IkMethod::nr && n != 2)
     throw std::invalid_argument("IK method nr needs a square Jacobian (2 joints) but the arm has " +

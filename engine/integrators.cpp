@@ -1,4 +1,5 @@
 #include "engine/integrators.hpp"
+#include "engine/text.hpp"
 
 #include <array>
 #include <boost/numeric/odeint.hpp>
@@ -9,14 +10,6 @@
 
 namespace skelarm {
 namespace {
-
-// Shortest round-trippable text of a value for error messages ("0.004", where std::to_string
-// gives "0.004000" and 17 digits "0.0040000000000000001").
-std::string full(double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
 
 }  // namespace
 
@@ -50,15 +43,15 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   check_size("initial q", initial.q.size(), n);
   check_size("initial dq", initial.dq.size(), n);
   if (!(duration > 0) || !std::isfinite(duration))
-    throw std::invalid_argument("simulate_robot: duration must be > 0, got " + full(duration));
+    throw std::invalid_argument("simulate_robot: duration must be > 0, got " + format_number(duration));
   if (!(options.dt > 0) || !std::isfinite(options.dt))
-    throw std::invalid_argument("simulate_robot: dt must be > 0, got " + full(options.dt));
+    throw std::invalid_argument("simulate_robot: dt must be > 0, got " + format_number(options.dt));
   // With no step the output grid duration·k/steps would be 0/0.
   const long steps = std::lround(duration / options.dt);
   if (steps < 1)
     throw std::invalid_argument(
         "simulate_robot: duration / dt must round to at least one step, got duration " +
-        full(duration) + " and dt " + full(options.dt));
+        format_number(duration) + " and dt " + format_number(options.dt));
   if (!torque) throw std::invalid_argument("simulate_robot: no torque callback given");
 
   using State = std::vector<double>;  // [q; q̇], odeint's default range algebra

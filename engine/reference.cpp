@@ -1,4 +1,5 @@
 #include "engine/reference.hpp"
+#include "engine/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,23 +12,16 @@
 namespace skelarm {
 namespace {
 
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 // Times must be finite and strictly increasing; `who` prefixes the message.
 void check_times(const char* who, const std::vector<double>& times) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!std::isfinite(times[i]))
       throw std::invalid_argument(std::string(who) + ": times must be finite, got times[" +
-                                  std::to_string(i) + "] = " + full(times[i]));
+                                  std::to_string(i) + "] = " + format_number(times[i]));
     if (i > 0 && !(times[i] > times[i - 1]))
       throw std::invalid_argument(std::string(who) + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + full(times[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + full(times[i - 1]));
+                                  std::to_string(i) + "] = " + format_number(times[i]) + " after times[" +
+                                  std::to_string(i - 1) + "] = " + format_number(times[i - 1]));
   }
 }
 

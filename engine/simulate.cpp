@@ -1,4 +1,5 @@
 #include "engine/simulate.hpp"
+#include "engine/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,28 +29,21 @@ Eigen::Vector2d disturbance_force(const std::vector<Disturbance>& disturbances, 
 
 namespace {
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 void validate(const ArmModel& plant, const RobotState& initial, const ControlledOptions& o) {
   check_size("initial q", initial.q.size(), plant.dof());
   check_size("initial dq", initial.dq.size(), plant.dof());
   if (!(o.duration > 0) || !std::isfinite(o.duration))
     throw std::invalid_argument("simulate_controlled: duration must be > 0, got " +
-                                number(o.duration));
+                                format_number(o.duration));
   if (!(o.dt > 0) || !std::isfinite(o.dt))
-    throw std::invalid_argument("simulate_controlled: dt must be > 0, got " + number(o.dt));
+    throw std::invalid_argument("simulate_controlled: dt must be > 0, got " + format_number(o.dt));
   if (!initial.q.allFinite() || !initial.dq.allFinite())
     throw std::invalid_argument("simulate_controlled: the initial state is not finite");
   for (const Disturbance& d : o.disturbances)
     if (!(d.start <= d.stop) || !d.force.allFinite())
       throw std::invalid_argument("simulate_controlled: a disturbance needs start <= stop and a "
-                                  "finite force, got start " + number(d.start) + ", stop " +
-                                  number(d.stop));
+                                  "finite force, got start " + format_number(d.start) + ", stop " +
+                                  format_number(d.stop));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "engine/spline.hpp"
+#include "engine/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,13 +11,6 @@
 
 namespace skelarm {
 namespace {
-
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 void check_output(const char* who, const char* name, Eigen::Index got, Eigen::Index expected) {
   if (got != expected)
@@ -41,18 +35,18 @@ void validate(const std::vector<double>& times, const Eigen::MatrixXd& values) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!std::isfinite(times[i]))
       throw std::invalid_argument(who + ": times must be finite, got times[" + std::to_string(i) +
-                                  "] = " + full(times[i]));
+                                  "] = " + format_number(times[i]));
     if (i > 0 && !(times[i] > times[i - 1]))
       throw std::invalid_argument(who + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + full(times[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + full(times[i - 1]));
+                                  std::to_string(i) + "] = " + format_number(times[i]) + " after times[" +
+                                  std::to_string(i - 1) + "] = " + format_number(times[i - 1]));
   }
   for (Eigen::Index c = 0; c < values.cols(); ++c)
     for (Eigen::Index r = 0; r < values.rows(); ++r)
       if (!std::isfinite(values(r, c)))
         throw std::invalid_argument(who + ": values must be finite, got values(" +
                                     std::to_string(r) + ", " + std::to_string(c) +
-                                    ") = " + full(values(r, c)));
+                                    ") = " + format_number(values(r, c)));
 }
 
 // Knot slopes s_i (rows = knots) of the not-a-knot spline, for N >= 4 samples, from the segment

@@ -1,4 +1,5 @@
 #include "engine/trajectory.hpp"
+#include "engine/text.hpp"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -14,13 +15,6 @@
 namespace skelarm {
 namespace {
 
-std::string full(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 constexpr std::array<std::pair<std::string_view, Schedule>, 4> kSchedules{{
     {"linear", Schedule::linear},
     {"cubic", Schedule::cubic},
@@ -31,7 +25,7 @@ constexpr std::array<std::pair<std::string_view, Schedule>, 4> kSchedules{{
 void check_duration(const char* who, double duration) {
   if (!(std::isfinite(duration) && duration > 0))
     throw std::invalid_argument(std::string(who) + ": duration must be finite and > 0 s, got " +
-                                full(duration));
+                                format_number(duration));
 }
 
 void check_output(const char* who, const char* name, Eigen::Index got, Eigen::Index expected) {
@@ -73,7 +67,7 @@ std::string_view to_string(Schedule schedule) {
 }
 
 std::string to_string(const ScheduleValue& value) {
-  return "(s " + full(value.s) + ", ds " + full(value.ds) + ", dds " + full(value.dds) + ")";
+  return "(s " + format_number(value.s) + ", ds " + format_number(value.ds) + ", dds " + format_number(value.dds) + ")";
 }
 
 ScheduleValue evaluate_schedule(Schedule schedule, double t, double duration) {
@@ -178,11 +172,11 @@ MinimumJerkViaPoints::MinimumJerkViaPoints(Eigen::MatrixXd points, std::vector<d
   for (std::size_t i = 0; i < times_.size(); ++i) {
     if (!std::isfinite(times_[i]))
       throw std::invalid_argument(std::string(who) + ": times must be finite, got times[" +
-                                  std::to_string(i) + "] = " + full(times_[i]));
+                                  std::to_string(i) + "] = " + format_number(times_[i]));
     if (i > 0 && !(times_[i] > times_[i - 1]))
       throw std::invalid_argument(std::string(who) + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + full(times_[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + full(times_[i - 1]));
+                                  std::to_string(i) + "] = " + format_number(times_[i]) + " after times[" +
+                                  std::to_string(i - 1) + "] = " + format_number(times_[i - 1]));
   }
 
   // Unknowns: c_k of segment j at index 6j + k, u = (t − t_j)/h_j on each segment. Equations

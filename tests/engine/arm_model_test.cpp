@@ -117,7 +117,7 @@ TEST_CASE("ArmModel validation names the link, the parameter and the value", "[a
                       std::invalid_argument);
     links[1].com.y() = std::numeric_limits<double>::infinity();
     REQUIRE_THROWS_MATCHES(ArmModel(0.0, links), std::invalid_argument,
-                           Message("link 2: com must be finite, got [0.29999999999999999, inf]"));
+                           Message("link 2: com must be finite, got [0.3, inf]"));
     links[1].com.y() = 0.0;
     links[0].mass = std::numeric_limits<double>::quiet_NaN();
     REQUIRE_THROWS_MATCHES(ArmModel(0.0, links), std::invalid_argument,
