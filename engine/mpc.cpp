@@ -54,7 +54,9 @@ MpcProblem::MpcProblem(ArmModel model, MpcOptions options)
       kin_(model_) {
   const int n = model_.dof(), N = options_.horizon;
   validate(options_, n);
-  llt_.assign(static_cast<std::size_t>(N), Eigen::LLT<Eigen::MatrixXd>(n));
+  // Constructed in place: copying a never-computed Eigen::LLT reads its uninitialised status.
+  llt_.reserve(static_cast<std::size_t>(N));
+  for (int k = 0; k < N; ++k) llt_.emplace_back(n);
   q_ = Eigen::MatrixXd::Zero(n, N + 1);
   dq_ = Eigen::MatrixXd::Zero(n, N + 1);
   a_ = Eigen::MatrixXd::Zero(n, N);
