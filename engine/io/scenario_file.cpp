@@ -1,5 +1,7 @@
 #include "engine/io/scenario_file.hpp"
 
+#include "engine/text.hpp"
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -427,6 +429,11 @@ TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton, const fs::path&
     const bool ik = task.conversion == Conversion::ik;
     if (ik) task.ik_method = ik_methods().optional(t, "ik_method", task.ik_method);
     task.reference_dt = t.number_or("reference_dt", task.reference_dt, Rule::positive());
+    // The reference is sampled at round(duration / reference_dt) + 1 times: at least 2.
+    if (std::llround(task.duration / task.reference_dt) < 1)
+      t.fail("reference_dt", "expected a sampling interval of at most twice task.duration (" +
+                                 format_number(task.duration) + " s), got " +
+                                 format_number(task.reference_dt));
     if (!ik) {
       task.damping = t.number_or("damping", task.damping, Rule::positive());
       task.k_task = t.number_or("k_task", task.k_task, Rule::non_negative());

@@ -435,6 +435,7 @@ void save(const std::string& folder, const std::string& name, const Bytes& bytes
     const StateLog log = skelarm::io::read_state_log_bytes(bytes, name);
     check_same_log(
         log, skelarm::io::read_state_log_bytes(skelarm::io::write_state_log_bytes(log), name));
+    check_exports(log);
     std::printf("%-32s %6zu bytes  reads: %zu frames, %zu channels\n", name.c_str(), bytes.size(),
                 log.frames(), log.channels().size());
   } catch (const LogFormatError& e) {

@@ -16,10 +16,14 @@
 //  - when that is cheap (few joints, a short reference, a small MPC), build_run builds the
 //    whole run (a 5-frame recording stands in for task.file) and the controller takes one
 //    step, under the sanitizers; build_run may reject with its documented
-//    std::invalid_argument (with SKELARM_FUZZ_STRICT=1 that is a finding too).
-// An input that is not a whole scenario but starts with the header of an overridable section
-// ("[controller]", "[[disturbance]]", ...) is applied with override_section_text to a fixed
-// two-link scenario, with the same contract and oracles.
+//    std::invalid_argument (with SKELARM_FUZZ_STRICT=1 that is a finding too);
+//  - differential: parse_robot_file reads the same arm and q0 from the same text.
+// Rejections must be InputErrors naming kSource with a position inside the text (with
+// SKELARM_FUZZ_STRICT=1, one without a position is a finding too). An input that is not a
+// scenario is also read as a robot file (robot_file.hpp), with the same contract; and when it
+// starts with the header of an overridable section ("[controller]", "[[disturbance]]", ...),
+// it is applied with override_section_text to a fixed two-link scenario, with the same
+// contract and oracles.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -32,6 +36,7 @@
 #include <string_view>
 
 #include "engine/io/input_error.hpp"
+#include "engine/io/robot_file.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/scenario.hpp"
 
@@ -149,6 +154,28 @@ void build(const Scenario& s) {
   }
 }
 
+/// Differential oracle: a scenario's robot, read by the robot-file reader from the same text,
+/// is the same arm (the scenario's, without its simulator gravity) with the same q0.
+void check_robot(const Scenario& s, std::string_view text) {
+  std::optional<skelarm::io::RobotFile> parsed;
+  try {
+    parsed = skelarm::io::parse_robot_file(text, kSource);
+  } catch (const InputError& e) {
+    finding("parse_robot_file rejects the robot of a scenario parse_scenario accepts", e.what());
+  }
+  const skelarm::io::RobotFile& robot = *parsed;
+  Scenario no_gravity = s;
+  no_gravity.simulator.gravity.setZero();
+  if (!(robot.arm == skelarm::build_arm(no_gravity)))
+    finding("parse_robot_file and parse_scenario read different arms",
+            skelarm::to_string(robot.arm) + "\nvs\n" +
+                skelarm::to_string(skelarm::build_arm(no_gravity)));
+  if (robot.q0_deg.size() != s.skeleton.links.size()) finding("q0 count differs", "");
+  for (std::size_t i = 0; i < robot.q0_deg.size(); ++i)
+    if (robot.q0_deg[i] != s.skeleton.links[i].q0_deg.value_or(0.0))
+      finding("parse_robot_file and parse_scenario read different q0", std::to_string(i));
+}
+
 /// The oracles for a scenario the loader (or an override) produced.
 void check(const Scenario& s) {
   const std::string saved = skelarm::io::save_scenario(s);
@@ -218,6 +245,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     s = skelarm::io::parse_scenario(text, kSource);
   } catch (const InputError& e) {
     check_error(e, text);
+    // Maybe a robot file (a scenario without the run), e.g. the reference's simple_robot.toml.
+    try {
+      const skelarm::io::RobotFile robot = skelarm::io::parse_robot_file(text, kSource);
+      (void)robot.q0();
+    } catch (const InputError& e2) {
+      check_error(e2, text);
+    }
     // Not a whole scenario: maybe one section of `skelarm run --task F` and friends.
     if (const auto section = leading_section(text)) {
       Scenario overridden = base_scenario();
@@ -233,5 +267,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   }
   // Everything below must succeed for a scenario that parsed: exceptions escape as findings.
   check(*s);
+  check_robot(*s, text);
   return 0;
 }

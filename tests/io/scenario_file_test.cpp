@@ -703,3 +703,13 @@ TEST_CASE("files: load_scenario names the file, checks the recording", "[io][sce
   CHECK_NOTHROW(parse_scenario(text, "track.toml"));
   CHECK_THROWS_AS(parse_scenario(text, "track.toml", dir.path() / "elsewhere"), InputError);
 }
+
+TEST_CASE("reference_dt longer than the task is a located error", "[scenario][errors]") {
+  const std::string text =
+      "[skeleton]\n[[skeleton.link]]\nlength = 1.0\nmass = 1.0\ninertia = 0.1\n"
+      "[task]\ntype = \"reaching\"\ntarget = [0.5, 0.5]\nduration = 1.0\nreference_dt = 2.02\n"
+      "[controller]\ntype = \"computed_torque\"\n";
+  CHECK_THROWS_WITH(skelarm::io::parse_scenario(text, "short.toml"),
+                    "short.toml:10:16: task.reference_dt: expected a sampling interval of at most "
+                    "twice task.duration (1 s), got 2.02");
+}

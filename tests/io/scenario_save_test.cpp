@@ -328,7 +328,8 @@ TEST_CASE("round trip: doubles come back bit for bit", "[io][scenario]") {
     s.task.duration = random_positive(rng);
     s.task.target->pos = {random_finite(rng), random_finite(rng)};
     s.task.target->tolerance = random_positive(rng);
-    s.task.reference_dt = random_positive(rng);
+    // The loader requires at least one reference interval: reference_dt <= 2·duration.
+    s.task.reference_dt = s.task.duration * std::ldexp(1.0, -static_cast<int>(rng() % 40));
     s.simulator.dt = random_positive(rng);
     s.simulator.gravity = {random_finite(rng), random_finite(rng)};
     s.controller.kp = {random_positive(rng), 0.0};
