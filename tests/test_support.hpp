@@ -80,6 +80,23 @@ inline std::string first_mismatch(const Eigen::MatrixXd& a, const Eigen::MatrixX
     REQUIRE(skelarm_mismatch_.empty());                                                  \
   } while (0)
 
+/// An arm built from a `robots[i].params` block (lengths in m, angles in radians).
+inline ArmModel arm_from_reference_params(const nlohmann::json& params) {
+  std::vector<Link> links;
+  for (const auto& l : params.at("links")) {
+    Link link;
+    link.length = l.at("length").get<double>();
+    link.mass = l.at("mass").get<double>();
+    link.inertia = l.at("inertia").get<double>();
+    link.com = {l.at("com")[0].get<double>(), l.at("com")[1].get<double>()};
+    link.q_min = l.at("qmin").get<double>();
+    link.q_max = l.at("qmax").get<double>();
+    links.push_back(link);
+  }
+  REQUIRE(static_cast<int>(links.size()) == params.at("num_joints").get<int>());
+  return ArmModel(params.at("base_length").get<double>(), std::move(links));
+}
+
 /// A random but physically sensible arm of `n` links (seeded; deterministic per seed).
 inline ArmModel random_arm(int n, std::mt19937_64& rng, bool with_limits = false) {
   std::uniform_real_distribution<double> len(0.2, 1.2), mass(0.1, 2.0), frac(0.1, 0.9),

@@ -41,21 +41,6 @@ class CircleTask final : public TaskReference {
   double r_, phi0_, w_;
 };
 
-ArmModel arm_from_params(const nlohmann::json& params) {
-  std::vector<Link> links;
-  for (const auto& l : params.at("links")) {
-    Link link;
-    link.length = l.at("length").get<double>();
-    link.mass = l.at("mass").get<double>();
-    link.inertia = l.at("inertia").get<double>();
-    link.com = {l.at("com")[0].get<double>(), l.at("com")[1].get<double>()};
-    link.q_min = l.at("qmin").get<double>();
-    link.q_max = l.at("qmax").get<double>();
-    links.push_back(link);
-  }
-  return ArmModel(params.at("base_length").get<double>(), links);
-}
-
 // An n-link arm of equal links with ±170° limits.
 ArmModel chain(int n, double total_length) {
   constexpr double kLimit = 170.0 * std::numbers::pi / 180.0;
@@ -112,7 +97,7 @@ TEST_CASE("IK joint reference reproduces reach.toml's reference", "[conversion][
   const auto& run = fixture->at("runs").at(0);
   REQUIRE(run.at("name").get<std::string>() == "example:reach.toml");
   const auto& resolved = run.at("resolved");
-  const ArmModel model = arm_from_params(resolved.at("robot"));
+  const ArmModel model = test::arm_from_reference_params(resolved.at("robot"));
   const Eigen::VectorXd q_start = test::to_vector(resolved.at("initial_q"));
   const Eigen::Vector2d target = test::to_vector(resolved.at("task").at("target"));
   const double duration = resolved.at("task").at("duration").get<double>();

@@ -30,21 +30,6 @@ constexpr double kFkRoundoff = 1e-14;
 // Poses whose Jacobian has a singular value below this (m) count as near-singular.
 constexpr double kMinSingularValue = 0.05;
 
-ArmModel arm_from_params(const nlohmann::json& params) {
-  std::vector<Link> links;
-  for (const auto& l : params.at("links")) {
-    Link link;
-    link.length = l.at("length").get<double>();
-    link.mass = l.at("mass").get<double>();
-    link.inertia = l.at("inertia").get<double>();
-    link.com = {l.at("com")[0].get<double>(), l.at("com")[1].get<double>()};
-    link.q_min = l.at("qmin").get<double>();
-    link.q_max = l.at("qmax").get<double>();
-    links.push_back(link);
-  }
-  return ArmModel(params.at("base_length").get<double>(), links);
-}
-
 // "lm_sugihara[damping=0.01,step_scale=0.5,max_iterations=200]" → method and overrides.
 IkOptions options_from_key(const std::string& key) {
   IkOptions options;
@@ -124,7 +109,7 @@ TEST_CASE("IK reproduces the reference implementation's results", "[ik][conforma
   if (!fixture) return;
   int strict = 0, loose = 0;
   for (const auto& robot : fixture->at("robots")) {
-    const ArmModel model = arm_from_params(robot.at("params"));
+    const ArmModel model = test::arm_from_reference_params(robot.at("params"));
     IkSolver solver(model);
     for (const auto& problem : robot.at("problems")) {
       const Eigen::Vector2d target = test::to_vector(problem.at("target"));
