@@ -1,0 +1,155 @@
+#pragma once
+/// @file Scenes of a run's arm: the animation frames (base, links, joints, centres of mass,
+/// targets, reference path, trail, disturbance arrow, caption) and the path.png plot. Plain
+/// data out, no GL (the canvas draws them).
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/kinematics.hpp"
+#include "render/plot.hpp"
+#include "render/render_run.hpp"
+#include "render/scene.hpp"
+
+namespace skelarm::render {
+
+/// Where time t falls in a log: between frames k and k + 1 with weight a ∈ [0, 1] on frame
+/// k + 1. Before the first frame a = 0 at k = 0; after the last, frame k + 1 is the last with a
+/// = 1.
+struct TimeCursor {
+  std::size_t k{0};
+  double a{0.0};
+};
+
+/// Locate t in increasing `times` (≥ 1 entry). `hint` (a previous cursor's k) makes in-order
+/// lookups O(1).
+TimeCursor locate(const std::vector<double>& times, double t, std::size_t hint = 0);
+
+/// Linear interpolation of channel `channel` of `log` at cursor c, into out (size max(width, 1)).
+void interpolate_row(const StateLog& log, int channel, TimeCursor c,
+                     Eigen::Ref<Eigen::VectorXd> out);
+
+/// The endpoint trail of an animation: positions appended frame by frame, thinned so that
+/// consecutive kept points are at least `min_px` apart on screen (the newest point is always
+/// the last), which keeps long runs at every log frame from redrawing thousands of points.
+class Trail {
+ public:
+  Trail(View view, double min_px) : view_(view), min_px_(min_px) {}
+  void clear() { points_.clear(); }
+  void add(Vec2 world);
+  std::span<const Vec2> points() const { return points_; }
+
+ private:
+  View view_;
+  double min_px_;
+  std::vector<Vec2> points_;
+};
+
+/// Pixel sizes of the arm drawing, scaled with the image.
+struct ArmStyle {
+  double link_px{10.0};    ///< capsule width of a link
+  double joint_px{5.0};    ///< joint disk radius
+  double tip_px{3.5};      ///< endpoint disk radius
+  double com_px{4.0};      ///< centre-of-mass marker radius
+  double line_px{1.5};     ///< reference path and trail width
+  double dash_px{8.0};     ///< reference path dash
+  double gap_px{6.0};      ///< reference path gap
+  double font_px{13.0};    ///< caption and target labels
+  double force_px{60.0};   ///< drawn length of the run's largest disturbance force
+  double margin_px{28.0};  ///< around the fitted geometry
+  /// The style for a width × height image (the defaults at 640 × 480).
+  static ArmStyle for_size(int width, int height);
+};
+
+/// What every frame of a run shares: one fixed view, the whole reference path, the targets.
+struct FrameSetup {
+  int width{640};
+  int height{480};
+  View view{};
+  ArmStyle style{};
+  std::vector<Vec2> reference;  ///< the whole task reference path (world), thinned
+  std::vector<TargetMark> targets;
+  /// Per target: unit pixel direction from its centre to its label (missing = straight down).
+  std::vector<Vec2> label_dirs;
+  std::string controller;
+  bool show_com{false};
+  bool trail{true};
+  double force_scale{0.0};  ///< world metres drawn per newton of disturbance force
+};
+
+/// The state one frame shows.
+struct FrameState {
+  double time{0.0};                ///< s
+  const Kinematics* kin{nullptr};  ///< forward kinematics at the frame's q
+  std::span<const Vec2> trail;     ///< endpoint positions so far (world), newest last
+  Eigen::Vector2d force{Eigen::Vector2d::Zero()};  ///< active disturbance force (N)
+  std::optional<Eigen::Vector2d> reference_point;  ///< p_r(t) when the task has a reference
+  std::optional<double> error;  ///< endpoint error for the caption (m); nullopt = not shown
+};
+
+/// Height (px) of the caption band the frame view leaves free at the top.
+double caption_band_px(const ArmStyle& style, const TextMetrics& metrics);
+
+/// Everything a run's frames must show (world box): the joints and endpoint of every logged
+/// pose, the base at the origin, the reference path and each target with its tolerance ring.
+Box run_extent(const RenderInput& input);
+
+/// The frame view: `extent` fitted below the caption band with the style's margin.
+View frame_view(const Box& extent, int width, int height, const ArmStyle& style,
+                const TextMetrics& metrics);
+
+/// The caption: "t = 1.234 s   computed_torque   endpoint error 1.230 mm" (error omitted when
+/// nullopt; shown in m from 1 m up).
+std::string frame_caption(double time, const std::string& controller,
+                          std::optional<double> error_m);
+
+/// Build one frame into `scene`, reusing its items' storage when the previous content came from
+/// this function (steady-state frames then allocate nothing).
+void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const FrameState& state,
+                       const TextMetrics& metrics, Scene& scene);
+
+/// A run's animation: frame times, interpolation of the log and the fixed setup.
+class FrameSequence {
+ public:
+  /// Throws std::invalid_argument when the log is missing, has no frames, or its q does not
+  /// match the arm.
+  /// `input` and `metrics` are referenced, not copied: they must outlive the sequence.
+  FrameSequence(const RenderInput& input, const RenderOptions& options, const TextMetrics& metrics);
+  FrameSequence(const RenderInput&&, const RenderOptions&, const TextMetrics&) = delete;
+  FrameSequence(const RenderInput&, const RenderOptions&, const TextMetrics&&) = delete;
+  const std::vector<double>& times() const { return times_; }
+  const FrameSetup& setup() const { return setup_; }
+  /// Build frame j. In-order calls extend the trail; any other j rebuilds it from frame 0.
+  void build(std::size_t j, Scene& scene);
+  /// The interpolated joint angles of the last built frame.
+  const Eigen::VectorXd& q() const { return q_; }
+  /// Endpoint error of the last built frame (nullopt without reference and targets).
+  std::optional<double> error() const { return error_; }
+
+ private:
+  void state_at(double t);
+
+  const RenderInput* input_;
+  const TextMetrics* metrics_;
+  FrameSetup setup_;
+  std::vector<double> times_;
+  int q_channel_{-1}, f_channel_{-1};
+  TimeCursor cursor_{};
+  Eigen::VectorXd q_, f_;
+  Kinematics kin_;
+  Trail trail_;
+  long last_{-1};
+  FrameState state_{};
+  std::optional<double> error_;
+};
+
+/// path.png: endpoint path against the reference (equal aspect, metres), start and target
+/// markers with tolerance rings, `options.ghosts` ghosted poses evenly spaced in time, legend
+/// and title "scenario — controller".
+PlotSpec path_plot_spec(const RenderInput& input, const RenderOptions& options);
+
+}  // namespace skelarm::render

@@ -1,0 +1,26 @@
+#pragma once
+/// @file An 8-bit RGB image in memory (row 0 at the top), the hand-over between the GL canvas,
+/// the PNG encoder and the pixel-probing tests.
+
+#include <cstdint>
+#include <vector>
+
+#include "render/scene.hpp"
+
+namespace skelarm::render {
+
+struct Image {
+  int width{0};
+  int height{0};
+  std::vector<std::uint8_t> rgb;  ///< width·height·3 bytes, rows top to bottom
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3, 0) {}
+  Color at(int x, int y) const {
+    const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3;
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+  bool operator==(const Image&) const = default;
+};
+
+}  // namespace skelarm::render

@@ -1,0 +1,49 @@
+#pragma once
+/// @file PNG encoding and decoding with libpng; a frame writer that encodes on worker threads.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "render/image.hpp"
+
+namespace skelarm::render {
+
+/// Encoder settings; the defaults are the measured fast setting (see the issue 5 note).
+struct PngOptions {
+  int compression_level{1};  ///< zlib level 0..9
+  int strategy{-1};          ///< zlib strategy; -1 = the default chosen by measurement
+  int filter{-1};            ///< PNG filter mask; -1 = the default chosen by measurement
+};
+
+/// Encode `image` as an 8-bit RGB PNG. Same image and options → same bytes.
+std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
+/// Write a PNG file (throws std::runtime_error naming the file on failure).
+void write_png(const Image& image, const std::filesystem::path& file, const PngOptions& options = {});
+/// Read an 8-bit RGB or RGBA PNG (alpha dropped); throws std::runtime_error naming the file.
+Image read_png(const std::filesystem::path& file);
+
+/// Encodes and writes PNG files on worker threads. submit() blocks while `queue_limit` images
+/// wait, so memory stays bounded; wait() finishes every file and rethrows the first error.
+/// Output bytes do not depend on the thread count or scheduling.
+class PngWriterPool {
+ public:
+  /// threads ≤ 0: one per hardware thread.
+  explicit PngWriterPool(int threads = 0, PngOptions options = {}, int queue_limit = 0);
+  ~PngWriterPool();  ///< waits; errors not yet collected by wait() are dropped
+  PngWriterPool(const PngWriterPool&) = delete;
+  PngWriterPool& operator=(const PngWriterPool&) = delete;
+
+  void submit(Image image, std::filesystem::path file);
+  void wait();
+  /// Sum of encode + write time over all workers (seconds) and files written so far.
+  double encode_seconds() const;
+  long files_written() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace skelarm::render

@@ -1,0 +1,283 @@
+#include "render/render_run.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+#include "render/arm_scene.hpp"
+#include "render/plot.hpp"
+#include "render/run_plots.hpp"
+
+extern char** environ;
+
+namespace skelarm::render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Whether `program` is an executable file in one of the PATH folders.
+bool on_path(std::string_view program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string_view rest(path);
+  while (true) {
+    const std::size_t colon = rest.find(':');
+    const std::string_view dir = rest.substr(0, colon);
+    // an empty PATH entry means the current folder
+    const std::string file = (dir.empty() ? fs::path(".") : fs::path(dir)) / program;
+    struct stat st {};
+    if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(file.c_str(), X_OK) == 0)
+      return true;
+    if (colon == std::string_view::npos) return false;
+    rest.remove_prefix(colon + 1);
+  }
+}
+
+std::string format_fps(double fps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", fps);
+  return buf;
+}
+
+// ffmpeg encoding raw RGB frames from a pipe into an H.264 file. SIGPIPE is blocked on this
+// thread while the pipe is open, so an ffmpeg that exits early makes write() fail with EPIPE
+// (reported with ffmpeg's exit status) instead of killing the program.
+class VideoPipe {
+ public:
+  VideoPipe(const fs::path& file, int width, int height, double fps) : file_(file) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0)
+      throw std::runtime_error("cannot create a pipe to ffmpeg: " +
+                               std::string(std::strerror(errno)));
+    sigset_t pipe_set;
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe_set, &old_mask_);
+
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    std::vector<std::string> args{"ffmpeg",   "-y",    "-loglevel", "error", "-f", "rawvideo",
+                                  "-pix_fmt", "rgb24", "-s",        size,    "-r", format_fps(fps),
+                                  "-i",       "-"};
+    // yuv420p needs even sizes: pad odd ones by a pixel rather than fail.
+    if (width % 2 != 0 || height % 2 != 0)
+      args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
+    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", file.string()});
+    std::vector<char*> argv;
+    for (std::string& a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+    const int rc = ::posix_spawnp(&pid_, "ffmpeg", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[0]);
+    if (rc != 0) {
+      ::close(fds[1]);
+      restore_signals();
+      throw std::runtime_error("cannot start ffmpeg for " + file.string() + ": " +
+                               std::strerror(rc));
+    }
+    fd_ = fds[1];
+  }
+  VideoPipe(const VideoPipe&) = delete;
+  VideoPipe& operator=(const VideoPipe&) = delete;
+  ~VideoPipe() {
+    if (fd_ >= 0) {
+      ::close(fd_);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+      restore_signals();
+    }
+  }
+
+  void write(const Image& image) {
+    const std::uint8_t* p = image.rgb.data();
+    std::size_t left = image.rgb.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int err = errno;
+        finish();  // reports ffmpeg's exit status when it failed
+        throw std::runtime_error("cannot send frames to ffmpeg for " + file_.string() + ": " +
+                                 std::strerror(err));
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+
+  // Close the pipe, wait for ffmpeg and check how it ended.
+  void finish() {
+    if (fd_ < 0) return;
+    ::close(fd_);
+    fd_ = -1;
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    restore_signals();
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+    const std::string how =
+        WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                          : "signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    throw std::runtime_error("ffmpeg failed to write " + file_.string() + " (" + how + ")");
+  }
+
+ private:
+  void restore_signals() {
+    // Drop a SIGPIPE raised by a write to the closed pipe before unblocking it.
+    sigset_t pipe_set;
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    const timespec zero{0, 0};
+    while (sigtimedwait(&pipe_set, nullptr, &zero) == SIGPIPE) {
+    }
+    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+  }
+
+  fs::path file_;
+  pid_t pid_{-1};
+  int fd_{-1};
+  sigset_t old_mask_{};
+};
+
+std::string frame_name(std::size_t j, int digits) {
+  char buf[64];
+  // digits ≤ 20, the most a size_t needs
+  std::snprintf(buf, sizeof buf, "frames/frame_%0*zu.png", std::min(digits, 20), j);
+  return buf;
+}
+
+// Files of an earlier rendering into the same folder that this one does not overwrite
+// (a longer animation's extra frames, a plot this log has no data for) would be mistaken for
+// this run's output.
+void remove_stale(const fs::path& out, bool frames, const std::vector<RunPlot>& plots) {
+  std::error_code ec;
+  if (frames && fs::is_directory(out / "frames", ec))
+    for (const fs::directory_entry& e : fs::directory_iterator(out / "frames")) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("frame_", 0) == 0 && e.path().extension() == ".png") fs::remove(e.path());
+    }
+  for (const fs::path& f : run_plot_files()) {
+    bool written = false;
+    for (const RunPlot& p : plots)
+      written = written || p.file == f;
+    if (!written) fs::remove(out / f, ec);
+  }
+}
+
+}  // namespace
+
+RenderResult render_run(const RenderInput& input, const RenderOptions& options,
+                        const fs::path& out) {
+  const auto wall_start = Clock::now();
+  if (input.log == nullptr) throw std::invalid_argument("render input has no log");
+  if (options.width <= 0 || options.height <= 0)
+    throw std::invalid_argument("image size must be positive, got " +
+                                std::to_string(options.width) + "x" +
+                                std::to_string(options.height));
+  if (options.video && !on_path("ffmpeg"))
+    throw std::runtime_error(
+        "--video needs the ffmpeg program (Debian package ffmpeg), which is not installed");
+
+  RenderResult result;
+  double scene_s = 0.0;
+  auto t0 = Clock::now();
+  // Scenes that only need the log are checked before any file is touched.
+  const std::vector<RunPlot> plots = run_plots(input, options.width, options.height);
+  const PlotSpec path_spec = path_plot_spec(input, options);
+  scene_s += seconds(t0, Clock::now());
+
+  Canvas canvas(options.backend, options.width, options.height);
+  fs::create_directories(out / "plots");
+  if (options.frames) fs::create_directories(out / "frames");
+  remove_stale(out, options.frames, plots);
+  const TextMetrics& metrics = canvas.text_metrics();
+  result.renderer = canvas.renderer();
+  PngWriterPool pool(options.threads, options.png);
+  Scene scene;
+  Image image;
+  const auto submit = [&](const fs::path& rel) {
+    result.files.push_back(rel);
+    pool.submit(std::move(image), out / rel);
+    image = Image();
+  };
+
+  if (options.frames || options.video) {
+    t0 = Clock::now();
+    FrameSequence frames(input, options, metrics);
+    scene_s += seconds(t0, Clock::now());
+    const std::vector<double>& times = frames.times();
+    const std::size_t total = times.size();
+    int digits = 5;
+    for (std::size_t k = 100000; k < total; k *= 10)
+      ++digits;
+
+    std::optional<VideoPipe> video;
+    if (options.video) {
+      // Every log frame: the log's own rate; otherwise the requested one.
+      const std::vector<double>& lt = input.log->time();
+      const bool all = total == lt.size() && total > 1 && times == lt;
+      const double fps = all ? (total - 1) / (lt.back() - lt.front()) : options.fps;
+      video.emplace(*options.video, options.width, options.height, fps);
+    }
+    for (std::size_t j = 0; j < total; ++j) {
+      t0 = Clock::now();
+      frames.build(j, scene);
+      scene_s += seconds(t0, Clock::now());
+      canvas.draw(scene, image);
+      if (video) video->write(image);
+      if (options.frames) submit(frame_name(j, digits));
+      if (options.progress) options.progress(static_cast<long>(j + 1), static_cast<long>(total));
+    }
+    result.frames = static_cast<long>(total);
+    if (video) {
+      video->finish();
+      result.files.push_back(options.video->lexically_proximate(out));
+    }
+  }
+
+  t0 = Clock::now();
+  scene = plot_scene(path_spec, metrics);
+  scene_s += seconds(t0, Clock::now());
+  canvas.draw(scene, image);
+  submit("path.png");
+  for (const RunPlot& p : plots) {
+    t0 = Clock::now();
+    scene = plot_scene(p.spec, metrics);
+    scene_s += seconds(t0, Clock::now());
+    canvas.draw(scene, image);
+    submit(p.file);
+  }
+  pool.wait();
+
+  result.scene_seconds = scene_s;
+  result.canvas = canvas.timings();
+  result.encode_seconds = pool.encode_seconds();
+  result.wall_seconds = seconds(wall_start, Clock::now());
+  return result;
+}
+
+}  // namespace skelarm::render

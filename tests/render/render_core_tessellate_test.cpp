@@ -1,0 +1,279 @@
+// Tests of render/tessellate.cpp and render/text.cpp that need no GL: triangle areas against
+// analytic areas, dash lengths, world-to-pixel mapping, UTF-8 decoding and font metrics.
+
+#include "render/tessellate.hpp"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <string>
+
+#include "render/text.hpp"
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+using skelarm::render::Color;
+using skelarm::render::Dashes;
+using skelarm::render::Mesh;
+using skelarm::render::Tessellator;
+using skelarm::render::Vec2;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr Color kRed{255, 0, 0};
+// Vertices are floats: a few float ulps of a coordinate of ~100 px, squared into an area.
+constexpr double kFloatAreaAbs = 1e-2;
+// An inscribed polygon misses at most (perimeter × kCircleTolerancePx) of a round shape.
+double round_deficit(double radius) {
+  return 2 * kPi * radius * skelarm::render::kCircleTolerancePx;
+}
+
+double dash_length(const Dashes& d, std::size_t k) {
+  const auto pts = d.dash(k);
+  double len = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    len += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+  return len;
+}
+
+}  // namespace
+
+TEST_CASE("circle segment count keeps a 100 px disk round", "[render_core][tessellate]") {
+  for (const double r : {1.0, 5.0, 20.0, 100.0, 400.0}) {
+    INFO("radius " << r);
+    const int n = skelarm::render::circle_segments(r);
+    CHECK(n >= 8);
+    // Sagitta of one chord.
+    CHECK(r * (1.0 - std::cos(kPi / n)) <= skelarm::render::kCircleTolerancePx + 1e-12);
+    Mesh mesh;
+    Tessellator(mesh).disk({200, 200}, r, kRed);
+    const double area = skelarm::render::mesh_area(mesh);
+    CHECK(area <= kPi * r * r + kFloatAreaAbs);
+    CHECK_THAT(area, WithinAbs(kPi * r * r, round_deficit(r)));
+  }
+}
+
+TEST_CASE("a capsule's triangles cover its analytic area once", "[render_core][tessellate]") {
+  const double r = 10.0, length = 100.0;
+  const double capsule = 2 * r * length + kPi * r * r;
+  Mesh mesh;
+  Tessellator t(mesh);
+  const std::vector<Vec2> segment{{20, 30}, {20 + length * 0.6, 30 + length * 0.8}};
+  t.polyline(segment, 2 * r, kRed);
+  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(capsule, round_deficit(r)));
+  CHECK(skelarm::render::mesh_area(mesh) <= capsule + kFloatAreaAbs);
+
+  // Collinear interior points (and a repeated point) add no join wedges.
+  mesh.clear();
+  const std::vector<Vec2> straight{{0, 0}, {25, 0}, {25, 0}, {60, 0}, {100, 0}};
+  t.polyline(straight, 2 * r, kRed);
+  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(capsule, round_deficit(r)));
+}
+
+TEST_CASE("a right-angle join adds a quarter disk on the outer side", "[render_core][tessellate]") {
+  const double r = 4.0;
+  Mesh mesh;
+  Tessellator t(mesh);
+  const std::vector<Vec2> corner{{0, 0}, {50, 0}, {50, 30}};
+  t.polyline(corner, 2 * r, kRed);
+  // Two rectangles (overlapping in an r×r square, counted twice by the triangle sum), two half
+  // disk caps and one quarter-disk join.
+  const double expected = 2 * r * (50 + 30) + kPi * r * r + 0.25 * kPi * r * r;
+  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(expected, round_deficit(r)));
+  // The join wedge sits outside the corner: some vertex lies beyond (50 + r·cos45°, −r·sin45°).
+  bool outer = false;
+  for (const auto& v : mesh.vertices)
+    outer |= v.x > 50 + 0.7 * r && v.y < -0.7 * r;
+  CHECK(outer);
+}
+
+TEST_CASE("dashes follow the arc length, across corners and around closed paths",
+          "[render_core][tessellate]") {
+  Dashes d;
+  const std::vector<Vec2> line{{0, 0}, {100, 0}};
+  skelarm::render::split_dashes(line, false, 10.0, 5.0, d);
+  // Dashes start every 15 px: 0, 15, …, 90 (the last one cut to 10 px by the end).
+  REQUIRE(d.count() == 7);
+  double total = 0.0;
+  for (std::size_t k = 0; k < d.count(); ++k)
+    total += dash_length(d, k);
+  CHECK_THAT(total, WithinAbs(70.0, 1e-9));
+  CHECK_THAT(d.dash(1)[0].x, WithinAbs(15.0, 1e-9));
+
+  // 25 px then 35 px: the dash [18, 30] turns the corner at 25 and keeps the corner point.
+  const std::vector<Vec2> elbow{{0, 0}, {25, 0}, {25, 35}};
+  skelarm::render::split_dashes(elbow, false, 12.0, 6.0, d);
+  REQUIRE(d.count() == 4);
+  REQUIRE(d.dash(1).size() == 3);
+  CHECK_THAT(d.dash(1)[1].x, WithinAbs(25.0, 1e-12));
+  CHECK_THAT(d.dash(1)[1].y, WithinAbs(0.0, 1e-12));
+  total = 0.0;
+  for (std::size_t k = 0; k < d.count(); ++k)
+    total += dash_length(d, k);
+  CHECK_THAT(total, WithinAbs(12.0 + 12.0 + 12.0 + 6.0, 1e-9));
+
+  // A closed 100 px square with 10/10 dashes: five dashes, the closing side included.
+  const std::vector<Vec2> square{{0, 0}, {25, 0}, {25, 25}, {0, 25}};
+  skelarm::render::split_dashes(square, true, 10.0, 10.0, d);
+  REQUIRE(d.count() == 5);
+  total = 0.0;
+  for (std::size_t k = 0; k < d.count(); ++k)
+    total += dash_length(d, k);
+  CHECK_THAT(total, WithinAbs(50.0, 1e-9));
+  CHECK_THAT(d.dash(4)[0].x, WithinAbs(0.0, 1e-9));
+  CHECK_THAT(d.dash(4)[0].y, WithinAbs(20.0, 1e-9));
+}
+
+TEST_CASE("ring, arrow and outlined rectangle areas", "[render_core][tessellate]") {
+  Mesh mesh;
+  Tessellator t(mesh);
+  t.ring({100, 100}, 30.0, 6.0, kRed);
+  const double ring = kPi * (33.0 * 33.0 - 27.0 * 27.0);
+  CHECK_THAT(skelarm::render::mesh_area(mesh),
+             WithinAbs(ring, round_deficit(33.0) + round_deficit(27.0)));
+
+  mesh.clear();
+  t.arrow({0, 0}, {100, 0}, 4.0, 20.0, kRed);
+  // Shaft (80 × 4) with a half-disk tail, and a 20 px long, 20 px wide head.
+  const double arrow = 80.0 * 4.0 + 0.5 * kPi * 4.0 + 0.5 * 20.0 * 20.0;
+  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(arrow, round_deficit(2.0)));
+
+  mesh.clear();
+  t.rect({10, 10}, {50, 30}, kRed, Color{0, 0, 0}, 2.0);
+  // Fill 40×20 plus a 2 px outline centred on the border.
+  const double rect = 40.0 * 20.0 + (42.0 * 22.0 - 38.0 * 18.0);
+  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(rect, kFloatAreaAbs));
+}
+
+TEST_CASE("world items are mapped through the view, pixel items are not",
+          "[render_core][tessellate]") {
+  const skelarm::render::View view{200.0, {20.0, 140.0}};
+  Mesh mesh;
+  mesh.solid_u = 0.25F;
+  Tessellator t(mesh);
+  auto centroid = [&] {
+    double x = 0, y = 0;
+    for (const auto& v : mesh.vertices) {
+      x += v.x;
+      y += v.y;
+    }
+    return Vec2{x / mesh.vertices.size(), y / mesh.vertices.size()};
+  };
+  REQUIRE(
+      t.item(skelarm::render::Disk{{0.5, 0.25}, 5.0, kRed, skelarm::render::Space::world}, view));
+  const Vec2 expected = view.to_pixel({0.5, 0.25});
+  // A fan's vertices are the centre (once per triangle) and a symmetric rim.
+  CHECK_THAT(centroid().x, WithinAbs(expected.x, 1e-3));
+  CHECK_THAT(centroid().y, WithinAbs(expected.y, 1e-3));
+  CHECK(mesh.vertices.front().u == 0.25F);
+  CHECK(mesh.vertices.front().a == 255);
+
+  mesh.clear();
+  REQUIRE(t.item(skelarm::render::Disk{{30, 40}, 5.0, kRed, skelarm::render::Space::pixel}, view));
+  CHECK_THAT(centroid().x, WithinAbs(30.0, 1e-3));
+  CHECK_THAT(centroid().y, WithinAbs(40.0, 1e-3));
+
+  // A world ring radius is metres × scale.
+  mesh.clear();
+  skelarm::render::Ring ring;
+  ring.radius_world = 0.1;
+  ring.width_px = 2.0;
+  REQUIRE(t.item(ring, view));
+  const double r = 0.1 * view.scale;
+  CHECK_THAT(skelarm::render::mesh_area(mesh),
+             WithinAbs(kPi * ((r + 1) * (r + 1) - (r - 1) * (r - 1)), 2 * round_deficit(r + 1)));
+  CHECK_FALSE(t.item(skelarm::render::Text{}, view));
+}
+
+TEST_CASE("UTF-8 decoding of Latin-1 and Greek label text", "[render_core][text]") {
+  const std::string text = "τµ²°·–A";
+  const std::vector<char32_t> expected{0x3C4, 0xB5, 0xB2, 0xB0, 0xB7, 0x2013, 'A'};
+  std::vector<char32_t> got;
+  for (std::size_t pos = 0; pos < text.size();)
+    got.push_back(skelarm::render::next_code_point(text, pos));
+  CHECK(got == expected);
+  // A lone continuation byte and a truncated sequence become U+FFFD, one byte each.
+  const std::string bad = "\x80x\xCE";
+  std::size_t pos = 0;
+  CHECK(skelarm::render::next_code_point(bad, pos) == 0xFFFD);
+  CHECK(skelarm::render::next_code_point(bad, pos) == U'x');
+  CHECK(skelarm::render::next_code_point(bad, pos) == 0xFFFD);
+  CHECK(pos == bad.size());
+}
+
+TEST_CASE("the FreeType font measures text linearly in size and has the label glyphs",
+          "[render_core][text]") {
+  const skelarm::render::Font font;
+  for (const char32_t c : {U'τ', U'µ', U'²', U'°', U'·', U'–', U'A'}) {
+    INFO("U+" << std::hex << static_cast<unsigned>(c));
+    CHECK(font.has_glyph(c));
+    CHECK(font.has_glyph(c, true));
+  }
+  const std::string label = "joint error τ (N·m²)";
+  // Unhinted advances: exact scaling up to rounding of the products.
+  CHECK_THAT(font.width(label, 28.0), WithinRel(2.0 * font.width(label, 14.0), 1e-12));
+  CHECK(font.width(label, 14.0, true) > font.width(label, 14.0));
+  CHECK(font.width("", 14.0) == 0.0);
+  // A font's ascent + descent is about one em (DejaVu: 1.164 em).
+  CHECK_THAT(font.ascent(10.0) + font.descent(10.0), WithinAbs(11.64, 0.5));
+}
+
+TEST_CASE("a missing font file is an error naming the path", "[render_core][text]") {
+  CHECK_THROWS_WITH(skelarm::render::Font("/nonexistent/NoSuchFont.ttf"),
+                    Contains("font file not found: /nonexistent/NoSuchFont.ttf"));
+  // SKELARM_FONT overrides the compiled-in folder.
+  const char* old = std::getenv("SKELARM_FONT");
+  const std::string saved = old ? old : "";
+  setenv("SKELARM_FONT", "/nonexistent/Override.ttf", 1);
+  CHECK(skelarm::render::default_font_path() == "/nonexistent/Override.ttf");
+  CHECK_THROWS_WITH(skelarm::render::Font(), Contains("/nonexistent/Override.ttf"));
+  if (old) {
+    setenv("SKELARM_FONT", saved.c_str(), 1);
+  } else {
+    unsetenv("SKELARM_FONT");
+  }
+}
+
+TEST_CASE("polyline simplification stays within its tolerance", "[render_core][tessellate]") {
+  auto distance_to_polyline = [](Vec2 p, const std::vector<Vec2>& line) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      const Vec2 a = line[i], b = line[i + 1];
+      const double abx = b.x - a.x, aby = b.y - a.y;
+      const double t =
+          std::clamp(((p.x - a.x) * abx + (p.y - a.y) * aby) / (abx * abx + aby * aby), 0.0, 1.0);
+      best = std::min(best, std::hypot(p.x - a.x - t * abx, p.y - a.y - t * aby));
+    }
+    return best;
+  };
+  // A dense arc (0.3 px steps), a zigzag of large teeth, and a path that doubles back.
+  std::vector<Vec2> arc;
+  for (int k = 0; k < 1000; ++k) {
+    const double a = 1.6 * k / 999.0;
+    arc.push_back({300 + 200 * std::cos(a), 300 - 200 * std::sin(a)});
+  }
+  std::vector<Vec2> zigzag;
+  for (int k = 0; k < 50; ++k)
+    zigzag.push_back({10.0 * k, k % 2 == 0 ? 0.0 : 5.0});
+  const std::vector<Vec2> back{{0, 0}, {50, 0}, {100, 0}, {60, 0}, {20, 0}};
+  std::vector<Vec2> out;
+  const std::vector<Vec2>* lines[] = {&arc, &zigzag, &back};
+  for (const std::vector<Vec2>* line : lines) {
+    skelarm::render::simplify_polyline(*line, false, out);
+    INFO(line->size() << " points simplified to " << out.size());
+    CHECK(out.front() == line->front());
+    CHECK(out.back() == line->back());
+    for (const Vec2& p : *line)
+      CHECK(distance_to_polyline(p, out) <= skelarm::render::kSimplifyPx + 1e-9);
+  }
+  skelarm::render::simplify_polyline(arc, false, out);
+  CHECK(out.size() < arc.size() / 10);
+  skelarm::render::simplify_polyline(zigzag, false, out);
+  CHECK(out.size() == zigzag.size());
+  skelarm::render::simplify_polyline(back, false, out);
+  CHECK(out.size() == 3);  // (0,0), (100,0), (20,0): the turn-around point is kept
+}

@@ -1,0 +1,586 @@
+// Tests of render/arm_scene.cpp and render/run_plots.cpp: frame times, interpolation, the
+// animation frame scene, path.png's plot and the time-series plots. No GL.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/kinematics.hpp"
+#include "engine/state_log.hpp"
+#include "render/arm_scene.hpp"
+#include "render/palette.hpp"
+#include "render/run_plots.hpp"
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using namespace skelarm;
+using namespace skelarm::render;
+
+namespace {
+
+// FK of a 2-link arm: a few products and sums of O(1) terms.
+constexpr double kFkTol = 1e-12;
+// Pixel positions: products of metres and a scale of a few hundred.
+constexpr double kPixelTol = 1e-9;
+constexpr double kDt = 0.002;
+const ApproxTextMetrics kMetrics;
+
+using QOfT = std::function<Eigen::VectorXd(double)>;
+using FOfT = std::function<Eigen::Vector2d(double)>;
+
+// A log of q(t) (and f_ext(t), tau = q, error = 0.01·q when asked) from 0 to `duration`,
+// time accumulated as t += dt like the simulator.
+StateLog make_log(const ArmModel& arm, double duration, const QOfT& q_of_t,
+                  const FOfT& f_of_t = nullptr, bool mpc = false) {
+  StateLog log;
+  const int n = arm.dof();
+  const int qi = log.add_channel({"q", n, "rad", "joint angles", joint_columns(n)});
+  const int ti = log.add_channel({"tau", n, "N·m", "torque", joint_columns(n)});
+  const int ei = log.add_channel({"error", n, "rad", "q_ref - q", joint_columns(n)});
+  const int fi = f_of_t ? log.add_channel({"f_ext", 2, "N", "force", {"x", "y"}}) : -1;
+  const int mi = mpc ? log.add_channel({"mpc_solve_time", 0, "s", "solve time", {}}) : -1;
+  const long steps = std::lround(duration / kDt);
+  double t = 0.0;
+  for (long k = 0; k <= steps; ++k) {
+    log.begin_frame(t);
+    const Eigen::VectorXd q = q_of_t(t);
+    log.set(qi, q);
+    log.set(ti, q);
+    log.set(ei, Eigen::VectorXd(0.01 * q));
+    if (fi >= 0) log.set(fi, Eigen::VectorXd(f_of_t(t)));
+    if (mi >= 0) log.set(mi, 1e-3 * (1.0 + t));
+    t += kDt;
+  }
+  log.arm = arm;
+  return log;
+}
+
+Eigen::VectorXd q2(double a, double b) {
+  return Eigen::Vector2d(a, b);
+}
+
+template <class T>
+std::vector<const T*> items_of(const Scene& s) {
+  std::vector<const T*> out;
+  for (const Item& i : s.items)
+    if (const T* p = std::get_if<T>(&i)) out.push_back(p);
+  return out;
+}
+
+RenderInput input_for(const StateLog& log) {
+  // RenderInput holds an ArmModel, which has no default constructor: aggregate initialisation
+  // with every member named (-Wmissing-field-initializers).
+  RenderInput in{.log = &log,
+                 .arm = *log.arm,
+                 .reference = {},
+                 .targets = {},
+                 .scenario_name = {},
+                 .controller = {},
+                 .tau_max = {}};
+  in.scenario_name = "reach";
+  in.controller = "computed_torque";
+  return in;
+}
+
+// The straight reference from the start endpoint to (0.55, 1.21), linear in time.
+std::vector<Eigen::Vector2d> line_reference(const StateLog& log, const ArmModel& arm) {
+  const Eigen::Vector2d p0 = endpoint_position(arm, log.at(log.index("q"), 0));
+  const Eigen::Vector2d p1(0.55, 1.21);
+  std::vector<Eigen::Vector2d> ref;
+  for (double t : log.time())
+    ref.push_back(p0 + (t / log.time().back()) * (p1 - p0));
+  return ref;
+}
+
+}  // namespace
+
+TEST_CASE("frame_times: every log frame at the log rate, t0 + j/fps below it", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 2.0, [](double) { return q2(0, 0); });
+  REQUIRE(log.frames() == 1001);
+  const std::vector<double> all = frame_times(log.time(), 500.0);
+  CHECK(all == log.time());
+  CHECK(frame_times(log.time(), 1000.0) == log.time());
+  const std::vector<double> t30 = frame_times(log.time(), 30.0);
+  REQUIRE(t30.size() == 61);
+  CHECK(t30.front() == 0.0);
+  CHECK_THAT(t30[30], WithinAbs(1.0, 1e-15));
+  CHECK_THAT(t30.back(), WithinAbs(2.0, 1e-15));
+  CHECK(frame_times({0.5}, 30.0) == std::vector<double>{0.5});
+  CHECK_THROWS_WITH(frame_times(log.time(), 0.0), "fps must be a positive number, got 0");
+}
+
+TEST_CASE("the state between two log frames is interpolated linearly", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.1, [](double t) { return q2(t * t, -3 * t); });
+  const int qi = log.index("q");
+  const std::vector<double>& t = log.time();
+  const double mid = 0.25 * t[10] + 0.75 * t[11];
+  const TimeCursor c = locate(t, mid, 3);
+  CHECK(c.k == 10);
+  CHECK_THAT(c.a, WithinAbs(0.75, 1e-9));
+  Eigen::VectorXd q(2);
+  interpolate_row(log, qi, c, q);
+  const Eigen::VectorXd want = 0.25 * log.at(qi, 10) + 0.75 * log.at(qi, 11);
+  CHECK_THAT(q[0], WithinAbs(want[0], 1e-15));
+  CHECK_THAT(q[1], WithinAbs(want[1], 1e-15));
+  // held outside the log
+  interpolate_row(log, qi, locate(t, 5.0), q);
+  CHECK(q == Eigen::VectorXd(log.at(qi, log.frames() - 1)));
+  interpolate_row(log, qi, locate(t, -1.0), q);
+  CHECK(q == Eigen::VectorXd(log.at(qi, 0)));
+}
+
+TEST_CASE("a frame draws each link as a capsule between its FK joints", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const double half_pi = std::numbers::pi / 2;
+  const StateLog log = make_log(arm, 0.2, [&](double) { return q2(0, half_pi); });
+  RenderInput in = input_for(log);
+  in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "goal", colors::purple});
+  RenderOptions opt;
+  const ApproxTextMetrics m;
+  FrameSequence seq(in, opt, m);
+  Scene scene;
+  seq.build(0, scene);
+  const ArmStyle style = seq.setup().style;
+
+  std::vector<const Polyline*> links;
+  for (const Polyline* p : items_of<Polyline>(scene))
+    if (p->width_px == style.link_px && p->space == Space::world) links.push_back(p);
+  REQUIRE(links.size() == 2);
+  CHECK(links[0]->color == palette::cycle(0));
+  CHECK(links[1]->color == palette::cycle(1));
+  CHECK(links[0]->color != links[1]->color);
+  REQUIRE(links[0]->points.size() == 2);
+  CHECK_THAT(links[0]->points[0].x, WithinAbs(0.0, kFkTol));
+  CHECK_THAT(links[0]->points[0].y, WithinAbs(0.0, kFkTol));
+  CHECK_THAT(links[0]->points[1].x, WithinAbs(1.0, kFkTol));
+  CHECK_THAT(links[0]->points[1].y, WithinAbs(0.0, kFkTol));
+  CHECK_THAT(links[1]->points[1].x, WithinAbs(1.0, kFkTol));
+  CHECK_THAT(links[1]->points[1].y, WithinAbs(0.8, kFkTol));
+
+  SECTION("target ring radius is the tolerance in metres, with its label") {
+    const auto rings = items_of<Ring>(scene);
+    const auto ring = std::find_if(rings.begin(), rings.end(),
+                                   [](const Ring* r) { return r->color == colors::purple; });
+    REQUIRE(ring != rings.end());
+    CHECK((*ring)->radius_world == 0.02);
+    CHECK((*ring)->center == Vec2{0.55, 1.21});
+    CHECK((*ring)->space == Space::world);
+    bool label = false;
+    for (const Text* t : items_of<Text>(scene))
+      label = label || t->text == "goal";
+    CHECK(label);
+  }
+  SECTION("joints are disks at the joint positions, no COM markers by default") {
+    const auto disks = items_of<Disk>(scene);
+    int at_joint2 = 0;
+    for (const Disk* d : disks)
+      if (std::abs(d->center.x - 1.0) < kFkTol && std::abs(d->center.y) < kFkTol) ++at_joint2;
+    CHECK(at_joint2 == 1);
+    Kinematics kin(arm);
+    forward_kinematics(arm, kin, q2(0, half_pi));
+    for (const Disk* d : disks)
+      for (int i = 0; i < 2; ++i)
+        CHECK_FALSE(d->center == Vec2{kin.com_pos(0, i), kin.com_pos(1, i)});
+  }
+  SECTION("the base sits at the origin") {
+    const Vec2 o = seq.setup().view.to_pixel({0, 0});
+    bool base = false;
+    for (const Rect* r : items_of<Rect>(scene))
+      base = base || (r->space == Space::pixel && r->min.x < o.x && r->max.x > o.x &&
+                      std::abs(r->min.y - o.y) < kPixelTol);
+    CHECK(base);
+  }
+}
+
+TEST_CASE("show_com adds a marker at each link's FK centre of mass", "[scene]") {
+  const ArmModel arm(0.1, {Link{1.0, 1.0, 0.1, {0.5, 0.1}}, Link{0.8, 0.8, 0.05, {0.3, -0.05}}});
+  const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, -0.7); });
+  RenderInput in = input_for(log);
+  RenderOptions opt;
+  opt.show_com = true;
+  FrameSequence seq(in, opt, kMetrics);
+  Scene scene;
+  seq.build(0, scene);
+  Kinematics kin(arm);
+  forward_kinematics(arm, kin, q2(0.3, -0.7));
+  for (int i = 0; i < 2; ++i) {
+    int black = 0, white = 0;
+    for (const Disk* d : items_of<Disk>(scene)) {
+      if (std::abs(d->center.x - kin.com_pos(0, i)) > kFkTol ||
+          std::abs(d->center.y - kin.com_pos(1, i)) > kFkTol)
+        continue;
+      black += d->color == colors::black;
+      white += d->color == colors::white;
+    }
+    INFO("link " << i);
+    CHECK(black == 1);
+    CHECK(white == 1);
+  }
+  // the base segment from the origin to joint 1
+  bool base_segment = false;
+  for (const Polyline* p : items_of<Polyline>(scene))
+    base_segment = base_segment || (p->points.size() == 2 && p->points[0] == Vec2{0, 0} &&
+                                    p->points[1] == Vec2{0.1, 0});
+  CHECK(base_segment);
+}
+
+TEST_CASE("the frame view contains every pose, the reference and the targets", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log =
+      make_log(arm, 2.0, [](double t) { return q2(-0.5 + 1.5 * t, 0.3 - 0.8 * t); });
+  RenderInput in = input_for(log);
+  in.reference = line_reference(log, arm);
+  in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
+  in.targets.push_back({Eigen::Vector2d(-1.9, 0.2), 0.05, "", colors::purple});
+  RenderOptions opt;
+  const ApproxTextMetrics m;
+  FrameSequence seq(in, opt, m);
+  const View v = seq.setup().view;
+  const double margin = seq.setup().style.margin_px;
+  const double top = caption_band_px(seq.setup().style, m) + margin;
+  const auto inside = [&](Vec2 w) {
+    const Vec2 p = v.to_pixel(w);
+    return p.x >= margin - kPixelTol && p.x <= opt.width - margin + kPixelTol &&
+           p.y >= top - kPixelTol && p.y <= opt.height - margin + kPixelTol;
+  };
+  Kinematics kin(arm);
+  for (std::size_t k = 0; k < log.frames(); ++k) {
+    forward_kinematics(arm, kin, log.at(log.index("q"), k));
+    for (int j = 0; j <= 2; ++j)
+      CHECK(inside({kin.joint_pos(0, j), kin.joint_pos(1, j)}));
+  }
+  for (const Eigen::Vector2d& p : in.reference)
+    CHECK(inside({p.x(), p.y()}));
+  for (const TargetMark& t : in.targets)
+    for (const Vec2 d : {Vec2{1, 0}, Vec2{-1, 0}, Vec2{0, 1}, Vec2{0, -1}})
+      CHECK(inside({t.pos.x() + d.x * t.tolerance, t.pos.y() + d.y * t.tolerance}));
+  CHECK(inside({0, 0}));
+  // one view for the whole run
+  Scene a, b;
+  seq.build(0, a);
+  seq.build(40, b);
+  CHECK(a.view == b.view);
+}
+
+TEST_CASE("the trail has one point per frame so far and the reference is dashed", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  // q1 at 1 rad/s: the tip moves several pixels per frame at 30 fps
+  const StateLog log = make_log(arm, 2.0, [](double t) { return q2(t, 0.4); });
+  RenderInput in = input_for(log);
+  in.reference = line_reference(log, arm);
+  RenderOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  Scene scene;
+  for (std::size_t j = 0; j < 20; ++j) {
+    seq.build(j, scene);
+    std::size_t trail = 0;
+    for (const Polyline* p : items_of<Polyline>(scene))
+      if (p->color == palette::path && p->space == Space::world) trail = p->points.size();
+    INFO("frame " << j);
+    CHECK(trail == (j == 0 ? 0 : j + 1));  // a single point draws no line
+  }
+  const std::vector<double>& ft = seq.times();
+  // the newest trail point is the current endpoint
+  for (const Polyline* p : items_of<Polyline>(scene))
+    if (p->color == palette::path && p->space == Space::world) {
+      const Eigen::Vector2d tip = endpoint_position(arm, q2(ft[19], 0.4));
+      CHECK_THAT(p->points.back().x, WithinAbs(tip.x(), kFkTol));
+      CHECK_THAT(p->points.back().y, WithinAbs(tip.y(), kFkTol));
+    }
+  // building out of order rebuilds the same trail
+  Scene again;
+  seq.build(19, again);
+  CHECK(again.items == scene.items);
+
+  const auto lines = items_of<Polyline>(scene);
+  const auto ref = std::find_if(lines.begin(), lines.end(), [](const Polyline* p) {
+    return p->color == palette::reference && p->dash_px > 0;
+  });
+  REQUIRE(ref != lines.end());
+  CHECK((*ref)->gap_px > 0);
+  CHECK((*ref)->points.front() == Vec2{in.reference.front().x(), in.reference.front().y()});
+  CHECK((*ref)->points.back() == Vec2{0.55, 1.21});
+
+  SECTION("trail off") {
+    opt.trail = false;
+    FrameSequence quiet(in, opt, kMetrics);
+    quiet.build(10, scene);
+    for (const Polyline* p : items_of<Polyline>(scene))
+      CHECK_FALSE(p->color == palette::path);
+  }
+}
+
+TEST_CASE("Trail thins points closer than min_px and keeps the newest", "[scene]") {
+  View v;
+  v.scale = 100.0;  // 1 cm = 1 px
+  Trail t(v, 0.5);
+  t.add({0.0, 0.0});
+  t.add({0.001, 0.0});  // 0.1 px
+  t.add({0.002, 0.0});
+  CHECK(t.points().size() == 2);
+  CHECK(t.points().back() == Vec2{0.002, 0.0});
+  t.add({0.1, 0.0});  // replaces the too-close (0.002, 0)
+  t.add({0.2, 0.0});
+  CHECK(t.points().size() == 3);
+  CHECK(std::vector<Vec2>(t.points().begin(), t.points().end()) ==
+        std::vector<Vec2>{{0.0, 0.0}, {0.1, 0.0}, {0.2, 0.0}});
+}
+
+TEST_CASE("the disturbance arrow appears only under a force and points along it", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const Eigen::Vector2d force(3.0, -4.0);
+  const StateLog log = make_log(
+      arm, 2.0, [](double t) { return q2(0.5 + 0.1 * t, 0.7); },
+      // on from 0.99 s to 1.49 s of log time: the frames at 1.0 … 1.467 s (30 fps) hold it,
+      // whichever side of 1.0 the accumulated log time of frame 500 falls
+      [&](double t) { return t >= 0.99 && t < 1.49 ? force : Eigen::Vector2d::Zero(); });
+  RenderInput in = input_for(log);
+  RenderOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  Scene scene;
+  for (std::size_t j = 0; j < seq.times().size(); ++j) {
+    seq.build(j, scene);
+    const double t = seq.times()[j];
+    const auto arrows = items_of<Arrow>(scene);
+    INFO("t = " << t);
+    if (t < 0.99 || t >= 1.49) {
+      CHECK(arrows.empty());
+      continue;
+    }
+    REQUIRE(arrows.size() == 1);
+    const Eigen::Vector2d tip = endpoint_position(arm, seq.q());
+    CHECK_THAT(arrows[0]->from.x, WithinAbs(tip.x(), kFkTol));
+    CHECK_THAT(arrows[0]->from.y, WithinAbs(tip.y(), kFkTol));
+    const Eigen::Vector2d d(arrows[0]->to.x - arrows[0]->from.x,
+                            arrows[0]->to.y - arrows[0]->from.y);
+    CHECK(d.dot(force) > 0.0);
+    CHECK_THAT(d.x() * force.y() - d.y() * force.x(), WithinAbs(0.0, 1e-12));
+    // the largest force is drawn force_px long
+    CHECK_THAT(d.norm() * seq.setup().view.scale, WithinAbs(seq.setup().style.force_px, 1e-9));
+  }
+}
+
+TEST_CASE("the caption shows time, controller and endpoint error", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.05 * t, 1.0); });
+  RenderInput in = input_for(log);
+  in.reference = line_reference(log, arm);
+  RenderOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  Scene scene;
+  seq.build(45, scene);  // t = 1.5 s at 30 fps
+  const double t = seq.times()[45];
+  CHECK_THAT(t, WithinAbs(1.5, 1e-12));
+  // error computed here from the definitions: |FK(q(t)) − p_r(t)|
+  const Eigen::Vector2d p = endpoint_position(arm, q2(0.6 + 0.05 * t, 1.0));
+  const Eigen::Vector2d p0 = endpoint_position(arm, q2(0.6, 1.0));
+  const Eigen::Vector2d pr = p0 + (t / log.time().back()) * (Eigen::Vector2d(0.55, 1.21) - p0);
+  char want[64];
+  std::snprintf(want, sizeof want, "endpoint error %.3f mm", (p - pr).norm() * 1e3);
+  std::string caption;
+  for (const Text* x : items_of<Text>(scene))
+    if (x->text.rfind("t = ", 0) == 0) caption = x->text;
+  CHECK_THAT(caption, Contains("t = 1.500 s") && Contains("computed_torque") && Contains(want));
+  CHECK(frame_caption(1.2345, "mpc", 0.00123) == "t = 1.234 s   mpc   endpoint error 1.230 mm");
+  CHECK(frame_caption(0.0, "pd", 2.5) == "t = 0.000 s   pd   endpoint error 2.500 m");
+  CHECK(frame_caption(0.0, "pd", std::nullopt) == "t = 0.000 s   pd");
+
+  SECTION("without a reference the error is the distance to the target") {
+    in.reference.clear();
+    in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
+    FrameSequence s2(in, opt, kMetrics);
+    s2.build(45, scene);
+    REQUIRE(s2.error());
+    CHECK_THAT(*s2.error(), WithinAbs((p - Eigen::Vector2d(0.55, 1.21)).norm(), kFkTol));
+  }
+}
+
+TEST_CASE("steady-state frames reuse the scene's storage", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 2.0, [](double t) { return q2(t, 0.4); });
+  RenderInput in = input_for(log);
+  in.reference = line_reference(log, arm);
+  FrameSequence seq(in, RenderOptions{}, kMetrics);
+  Scene scene;
+  seq.build(0, scene);
+  seq.build(1, scene);
+  const Polyline* ref = std::get_if<Polyline>(&scene.items[0]);
+  REQUIRE(ref != nullptr);
+  const Vec2* data = ref->points.data();
+  seq.build(2, scene);
+  CHECK(std::get_if<Polyline>(&scene.items[0])->points.data() == data);
+}
+
+TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log =
+      make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.1 * t, 1.0 - 0.2 * t); });
+  RenderInput in = input_for(log);
+  in.reference = line_reference(log, arm);
+  in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
+  RenderOptions opt;
+  opt.ghosts = 4;
+  const PlotSpec spec = path_plot_spec(in, opt);
+  CHECK(spec.equal_aspect);
+  CHECK(spec.x_label == "x [m]");
+  CHECK(spec.y_label == "y [m]");
+  CHECK_THAT(spec.title, Contains("reach") && Contains("computed_torque"));
+  REQUIRE(spec.legend);
+  std::vector<std::string> labels;
+  for (const LegendEntry& e : *spec.legend)
+    labels.push_back(e.label);
+  CHECK(labels ==
+        std::vector<std::string>{"reference", "endpoint path", "start", "target", "arm poses"});
+
+  // ghosts: 4 poses × 2 links, light tints of the link colours, first and last pose included
+  std::vector<const Polyline*> ghosts;
+  for (const Item& i : spec.underlay)
+    if (const Polyline* p = std::get_if<Polyline>(&i)) ghosts.push_back(p);
+  REQUIRE(ghosts.size() == 8);
+  for (std::size_t g = 0; g < ghosts.size(); ++g) {
+    const Color base = palette::cycle(static_cast<int>(g % 2));
+    const Color c = ghosts[g]->color;
+    CHECK(c != base);
+    CHECK((c.r >= base.r && c.g >= base.g && c.b >= base.b));
+  }
+  const Eigen::Vector2d first_tip = endpoint_position(arm, q2(0.6, 1.0));
+  const double t_end = log.time().back();
+  const Eigen::Vector2d last_tip = endpoint_position(arm, q2(0.6 + 0.1 * t_end, 1.0 - 0.2 * t_end));
+  CHECK_THAT(ghosts[1]->points[1].x, WithinAbs(first_tip.x(), kFkTol));
+  CHECK_THAT(ghosts[7]->points[1].y, WithinAbs(last_tip.y(), kFkTol));
+
+  // the endpoint path is FK of every logged q; the start marker at its first point
+  const auto path = std::find_if(spec.series.begin(), spec.series.end(),
+                                 [](const Series& s) { return s.label == "endpoint path"; });
+  REQUIRE(path != spec.series.end());
+  CHECK(path->points.size() == log.frames());
+  const auto start = std::find_if(spec.series.begin(), spec.series.end(),
+                                  [](const Series& s) { return s.label == "start"; });
+  REQUIRE(start != spec.series.end());
+  CHECK(start->points == std::vector<Vec2>{{first_tip.x(), first_tip.y()}});
+  // the target ring in world units
+  bool ring = false;
+  for (const Item& i : spec.overlay)
+    if (const Ring* r = std::get_if<Ring>(&i)) ring = ring || r->radius_world == 0.02;
+  CHECK(ring);
+
+  // and the drawn plot contains the ring and every ghost
+  PlotLayout L;
+  const Scene scene = plot_scene(spec, ApproxTextMetrics{}, &L);
+  CHECK(L.x_min <= 0.55 - 0.02);
+  CHECK(L.y_max >= 1.21 + 0.02);
+  CHECK(L.x_min <= 0.0);  // the base
+}
+
+TEST_CASE("run plots: joint error, endpoint error, torque bounds, MPC time", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const auto names = [](const std::vector<RunPlot>& plots) {
+    std::vector<std::string> out;
+    for (const RunPlot& p : plots)
+      out.push_back(p.file.string());
+    return out;
+  };
+  const auto count_dashed = [](const PlotSpec& s) {
+    int n = 0;
+    for (const Series& x : s.series)
+      n += x.dash_px > 0;
+    return n;
+  };
+  const StateLog log = make_log(arm, 1.0, [](double t) { return q2(t, -t); });
+  RenderInput in = input_for(log);
+
+  SECTION("without reference, bounds or MPC") {
+    const auto plots = run_plots(in, 640, 480);
+    CHECK(names(plots) == std::vector<std::string>{"plots/joint_error.png", "plots/torque.png"});
+    CHECK(count_dashed(plots[1].spec) == 0);
+    CHECK(plots[0].spec.y_label == "joint error [rad]");
+    CHECK(plots[0].spec.x_label == "time [s]");
+    CHECK(plots[1].spec.y_label == "torque [N·m]");
+    // joint error values from the error channel
+    REQUIRE(plots[0].spec.series.size() == 2);
+    CHECK(plots[0].spec.series[1].points[500].y == log.at(log.index("error"), 500)[1]);
+    CHECK_THAT(plots[0].spec.title, Contains("reach") && Contains("computed_torque"));
+  }
+  SECTION("with reference, tau_max and MPC") {
+    const StateLog mpc_log = make_log(
+        arm, 1.0, [](double t) { return q2(t, -t); }, nullptr, true);
+    in.log = &mpc_log;
+    in.reference = line_reference(mpc_log, arm);
+    in.tau_max = {1.5, 2.5};
+    const auto plots = run_plots(in, 640, 480);
+    CHECK(names(plots) == std::vector<std::string>{"plots/joint_error.png",
+                                                   "plots/endpoint_error.png", "plots/torque.png",
+                                                   "plots/mpc_solve_time.png"});
+    const PlotSpec& torque = plots[2].spec;
+    CHECK(count_dashed(torque) == 4);
+    for (const Series& s : torque.series)
+      if (s.dash_px > 0) {
+        CHECK(std::abs(s.points.front().y) == (s.color == palette::cycle(0) ? 1.5 : 2.5));
+        CHECK(s.points.front().y == s.points.back().y);
+      }
+    CHECK(plots[1].spec.y_label == "endpoint error [m]");
+    // |p − p_r| at frame 0 is 0 (the reference starts at the start endpoint)
+    CHECK(plots[1].spec.series[2].points[0].y == 0.0);
+    CHECK(plots[3].spec.y_label == "solve time [ms]");
+    CHECK_THAT(plots[3].spec.series[0].points[0].y, WithinAbs(1.0, 1e-12));  // 1e-3 s = 1 ms
+  }
+  SECTION("tau_max of the wrong size") {
+    in.tau_max = {1.0, 2.0, 3.0};
+    CHECK_THROWS_WITH(run_plots(in, 640, 480), "tau_max has 3 values but the arm has 2 joints");
+  }
+  SECTION("q_ref − q when there is no error channel") {
+    StateLog l2;
+    const int qi = l2.add_channel({"q", 2, "rad", "", joint_columns(2)});
+    const int ri = l2.add_channel({"q_ref", 2, "rad", "", joint_columns(2)});
+    l2.begin_frame(0.0);
+    l2.set(qi, q2(0.1, 0.2));
+    l2.set(ri, q2(0.4, 0.1));
+    l2.begin_frame(0.1);
+    l2.set(qi, q2(0.1, 0.2));
+    l2.set(ri, q2(0.4, 0.1));
+    in.log = &l2;
+    const auto plots = run_plots(in, 640, 480);
+    REQUIRE(names(plots) == std::vector<std::string>{"plots/joint_error.png"});
+    CHECK_THAT(plots[0].spec.series[0].points[0].y, WithinAbs(0.3, 1e-15));
+    CHECK_THAT(plots[0].spec.series[1].points[0].y, WithinAbs(-0.1, 1e-15));
+  }
+}
+
+TEST_CASE("a one-frame log still gives a frame, a path plot and plots", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.0, [](double) { return q2(0.3, 0.3); });
+  REQUIRE(log.frames() == 1);
+  RenderInput in = input_for(log);
+  RenderOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  REQUIRE(seq.times().size() == 1);
+  Scene scene;
+  seq.build(0, scene);
+  CHECK_FALSE(scene.items.empty());
+  const Scene path = plot_scene(path_plot_spec(in, opt), kMetrics);
+  CHECK_FALSE(path.items.empty());
+  for (const RunPlot& p : run_plots(in, 320, 240))
+    CHECK_FALSE(plot_scene(p.spec, kMetrics).items.empty());
+}
+
+TEST_CASE("bad render input is rejected with a message", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, 0.3); });
+  RenderInput in = input_for(log);
+  in.reference.resize(3);
+  CHECK_THROWS_WITH(FrameSequence(in, RenderOptions{}, kMetrics),
+                    "the reference has 3 points but the log has 51 frames");
+  const ArmModel three(0.0, {Link{}, Link{}, Link{}});
+  RenderInput wrong = input_for(log);
+  wrong.arm = three;
+  CHECK_THROWS_WITH(FrameSequence(wrong, RenderOptions{}, kMetrics),
+                    "the log's q has 2 columns but the arm has 3 joints");
+}
