@@ -1,0 +1,730 @@
+#include "report/html.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+#include "report/base64.hpp"
+#include "report/html_text.hpp"
+
+namespace skelarm::report {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Values of the metrics document as table cells.
+
+std::string esc(std::string_view s) {
+  return html_escape(s);
+}
+
+/// The reason metrics.json gives for a null metric, or "".
+std::string reason_for(const Json& doc, std::string_view path) {
+  const Json* u = find_path(doc, "unavailable");
+  if (!u || !u->is_object()) return {};
+  const auto it = u->find(std::string(path));
+  return it != u->end() && it->is_string() ? it->get<std::string>() : std::string{};
+}
+
+std::string json_text(const Json& v) {
+  return v.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+/// Readable text of a scalar (or a short list of numbers) with its unit; "" for null.
+std::string readable(const Json& v, std::string_view unit) {
+  const std::string suffix = unit.empty() ? std::string{} : " " + std::string(unit);
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>()) + suffix;
+  if (v.is_number()) return format_readable(v.get<double>()) + suffix;
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_array()) {
+    std::string s = "(";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) s += ", ";
+      s += v[i].is_number() ? format_readable(v[i].get<double>()) : json_text(v[i]);
+    }
+    return s + ")" + suffix;
+  }
+  return v.is_null() ? std::string{} : json_text(v);
+}
+
+/// One <td>: the readable value (exact JSON in the title), or "n/a" with the reason.
+std::string value_td(const Json& doc, std::string_view path, std::string_view unit) {
+  const Json* v = find_path(doc, path);
+  if (!v || v->is_null()) {
+    const std::string why = v ? reason_for(doc, path) : "not in metrics.json";
+    return "<td class=\"na\" title=\"" + esc(why) + "\">n/a</td>";
+  }
+  const bool numeric = v->is_number() || v->is_array() || v->is_boolean();
+  return std::string("<td class=\"") + (numeric ? "num" : "txt") + "\" title=\"" +
+         esc(json_text(*v)) + "\">" + esc(readable(*v, unit)) + "</td>";
+}
+
+struct Row {
+  std::string_view label;
+  std::string_view path;
+  std::string_view unit;
+};
+
+/// A two-column table "quantity | value" over `rows`; rows whose path is absent are skipped.
+std::string facts_table(const Json& doc, std::initializer_list<Row> rows) {
+  std::string out = "<table class=\"kv\"><tbody>\n";
+  for (const Row& r : rows) {
+    if (!find_path(doc, r.path)) continue;
+    out += "<tr><th scope=\"row\">" + esc(r.label) + "</th>" + value_td(doc, r.path, r.unit) +
+           "</tr>\n";
+  }
+  return out + "</tbody></table>\n";
+}
+
+/// Element i of an array at `path` as a <td> (n/a when absent).
+std::string element_td(const Json& doc, std::string_view path, std::size_t i,
+                       std::string_view unit) {
+  const Json* a = find_path(doc, path);
+  if (!a || !a->is_array() || i >= a->size() || (*a)[i].is_null())
+    return "<td class=\"na\">n/a</td>";
+  const Json& v = (*a)[i];
+  return "<td class=\"num\" title=\"" + esc(json_text(v)) + "\">" + esc(readable(v, unit)) +
+         "</td>";
+}
+
+std::string string_at(const Json& doc, std::string_view path, std::string_view fallback = "") {
+  const Json* v = find_path(doc, path);
+  if (v && v->is_string()) return v->get<std::string>();
+  if (v && !v->is_null()) return json_text(*v);
+  return std::string(fallback);
+}
+
+bool bool_at(const Json& doc, std::string_view path, bool fallback) {
+  const Json* v = find_path(doc, path);
+  return v && v->is_boolean() ? v->get<bool>() : fallback;
+}
+
+std::optional<double> number_at(const Json& doc, std::string_view path) {
+  const Json* v = find_path(doc, path);
+  if (v && v->is_number()) return v->get<double>();
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Images.
+
+struct Embedded {
+  std::string uri;
+  std::uint32_t width{0};
+  std::uint32_t height{0};
+};
+
+constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+// Signature (8) + IHDR length (4) + "IHDR" (4) + width (4) + height (4).
+constexpr std::size_t kPngHeaderBytes = 24;
+
+std::uint32_t big_endian_32(const std::string& b, std::size_t at) {
+  return (std::uint32_t{static_cast<unsigned char>(b[at])} << 24) |
+         (std::uint32_t{static_cast<unsigned char>(b[at + 1])} << 16) |
+         (std::uint32_t{static_cast<unsigned char>(b[at + 2])} << 8) |
+         std::uint32_t{static_cast<unsigned char>(b[at + 3])};
+}
+
+/// The PNG file as a data: URI with its size from the IHDR chunk; nullopt with `why` set when
+/// the file is missing, unreadable or not a PNG (only the header is checked: a browser that
+/// cannot decode the rest shows a broken image, which the page's self-check counts).
+std::optional<Embedded> embed_png(const fs::path& file, std::string& why) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    why = "missing";
+    return std::nullopt;
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) {
+    why = "cannot be read";
+    return std::nullopt;
+  }
+  if (bytes.size() < kPngHeaderBytes ||
+      !std::equal(std::begin(kPngSignature), std::end(kPngSignature), bytes.begin(),
+                  [](unsigned char a, char b) { return a == static_cast<unsigned char>(b); }) ||
+      bytes.compare(12, 4, "IHDR") != 0) {
+    why = "not a PNG file";
+    return std::nullopt;
+  }
+  Embedded e;
+  e.width = big_endian_32(bytes, 16);
+  e.height = big_endian_32(bytes, 20);
+  e.uri = "data:image/png;base64," + base64_encode(bytes);
+  return e;
+}
+
+std::string img_tag(const Embedded& e, std::string_view alt, std::string_view attributes = "") {
+  std::string out = "<img src=\"" + e.uri + "\" width=\"" + std::to_string(e.width) +
+                    "\" height=\"" + std::to_string(e.height) + "\" alt=\"" + esc(alt) + "\"";
+  if (!attributes.empty()) out += " " + std::string(attributes);
+  return out + ">";
+}
+
+/// What a plot shows, by the file stem render/ gives it; unknown plots get their file name.
+std::string plot_caption(const std::string& stem) {
+  if (stem == "joint_error") return "Joint tracking error q_ref − q of each joint vs time.";
+  if (stem == "endpoint_error") return "Endpoint tracking error p − p_r (x, y, norm) vs time.";
+  if (stem == "torque") return "Joint torques τ vs time.";
+  if (stem == "mpc_solve_time") return "MPC solve time per control step.";
+  return "Plot " + stem + ".";
+}
+
+/// plots/*.png in a fixed order: the known plots first as the pipeline lists them, then others
+/// by name.
+std::vector<fs::path> list_plots(const fs::path& run_dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (fs::directory_iterator it(run_dir / "plots", ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".png") files.push_back(it->path());
+  static const std::vector<std::string> known = {"joint_error", "endpoint_error", "torque",
+                                                 "mpc_solve_time"};
+  auto rank = [&](const fs::path& p) {
+    const auto k = std::find(known.begin(), known.end(), p.stem().string());
+    return static_cast<std::size_t>(k - known.begin());
+  };
+  std::sort(files.begin(), files.end(), [&](const fs::path& a, const fs::path& b) {
+    const auto ra = rank(a), rb = rank(b);
+    return ra != rb ? ra < rb : a.filename() < b.filename();
+  });
+  return files;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Page sections.
+
+std::string summary_section(const Json& m) {
+  const bool passed = bool_at(m, "passed", false);
+  std::string out = "<section id=\"summary\" class=\"summary\">\n<h2>Summary</h2>\n";
+  out += std::string("<p><span id=\"overall\" class=\"badge big ") + (passed ? "pass" : "fail") +
+         "\">" + (passed ? "PASS" : "FAIL") + "</span></p>\n";
+  out += facts_table(m, {{"Scenario", "context.scenario", ""},
+                         {"Controller", "run.controller", ""},
+                         {"Task", "run.task", ""},
+                         {"Status", "run.status", ""},
+                         {"Simulated time", "run.final_time", "s"},
+                         {"Time step", "run.dt", "s"},
+                         {"Recorded frames", "run.frames", ""}});
+
+  // Headline figures, each with its threshold-able metric path for reference.
+  static const Row headline[] = {
+      {"Final endpoint error", "endpoint.final_error", "m"},
+      {"Endpoint error RMS", "endpoint_error.rms_norm", "m"},
+      {"Joint error RMS", "joint_error.rms_norm", "rad"},
+      {"Target reached", "endpoint.reached", ""},
+      {"Settle time", "endpoint.settle_time", "s"},
+      {"Peak |torque|", "torque.peak_abs", "N·m"},
+  };
+  out += "<div class=\"facts\" id=\"headline\">\n";
+  for (const Row& r : headline) {
+    const Json* v = find_path(m, r.path);
+    std::string text = "n/a", title;
+    if (v && !v->is_null()) {
+      text = readable(*v, r.unit);
+      title = json_text(*v);
+    } else {
+      title = v ? reason_for(m, r.path) : "not in metrics.json";
+    }
+    out += "<div class=\"fact\" data-metric=\"" + esc(r.path) + "\"><div class=\"k\">" +
+           esc(r.label) + " <code>" + esc(r.path) + "</code></div><div class=\"v\" title=\"" +
+           esc(title) + "\">" + esc(text) + "</div></div>\n";
+  }
+  out += "</div>\n";
+
+  out += "<h3>Thresholds</h3>\n";
+  const Json* th = find_path(m, "thresholds");
+  if (!th || !th->is_array() || th->empty()) {
+    out += "<p class=\"note\">No thresholds were set for this run.</p>\n";
+  } else {
+    out +=
+        "<table id=\"thresholds\"><thead><tr><th>Metric</th><th>Bound</th><th>Value</th>"
+        "<th>Result</th><th>Message</th><th>Source</th></tr></thead><tbody>\n";
+    for (const Json& t : *th) {
+      const bool ok = bool_at(t, "passed", false);
+      const std::string op = string_at(t, "op");
+      const Json* bound = find_path(t, "bound");
+      const Json* value = find_path(t, "value");
+      out += std::string("<tr class=\"") + (ok ? "pass" : "fail") + "\"><td><code>" +
+             esc(string_at(t, "metric")) + "</code></td><td class=\"num\" title=\"" +
+             esc(bound ? json_text(*bound) : "") + "\">" + esc(op) + " " +
+             esc(bound ? readable(*bound, "") : "") + "</td>";
+      if (value && !value->is_null())
+        out += "<td class=\"num\" title=\"" + esc(json_text(*value)) + "\">" +
+               esc(readable(*value, "")) + "</td>";
+      else
+        out += "<td class=\"na\">n/a</td>";
+      out += std::string("<td><span class=\"badge ") + (ok ? "pass" : "fail") + "\">" +
+             (ok ? "PASS" : "FAIL") + "</span></td><td>" + esc(string_at(t, "message")) +
+             "</td><td>" + esc(string_at(t, "source")) + "</td></tr>\n";
+    }
+    out += "</tbody></table>\n";
+  }
+  return out + "</section>\n";
+}
+
+std::string divergence_banner(const Json& m) {
+  if (!bool_at(m, "run.diverged", false)) return {};
+  std::string out = "<div class=\"banner\" id=\"diverged\" role=\"alert\">The simulation diverged";
+  if (const auto at = number_at(m, "run.diverged_at"))
+    out += " at t = " + esc(format_readable(*at, 4)) + " s";
+  const std::string reason = string_at(m, "run.reason");
+  if (!reason.empty()) out += ": " + esc(reason);
+  return out + ". The metrics cover the recorded part of the run only.</div>\n";
+}
+
+std::vector<std::string> columns_at(const Json& m, std::string_view path) {
+  std::vector<std::string> names;
+  const Json* c = find_path(m, path);
+  if (c && c->is_array())
+    for (const Json& n : *c)
+      names.push_back(n.is_string() ? n.get<std::string>() : json_text(n));
+  return names;
+}
+
+std::string joints_section(const Json& m) {
+  std::string out = "<section id=\"joints\">\n<h2>Joint tracking error and effort</h2>\n";
+  out += facts_table(m, {{"RMS |e|", "joint_error.rms_norm", "rad"},
+                         {"max |e|", "joint_error.max_norm", "rad"},
+                         {"mean |e|", "joint_error.mean_norm", "rad"},
+                         {"final |e|", "joint_error.final_norm", "rad"},
+                         {"IAE ∫|e| dt", "joint_error.iae", "rad·s"},
+                         {"ISE ∫|e|² dt", "joint_error.ise", "rad²·s"},
+                         {"ITAE ∫t|e| dt", "joint_error.itae", "rad·s²"}});
+  std::vector<std::string> joints = columns_at(m, "joint_error.per_joint.columns");
+  if (joints.empty()) joints = columns_at(m, "torque.per_joint.columns");
+  if (!joints.empty()) {
+    out +=
+        "<h3>Per joint</h3>\n<table id=\"per-joint\"><thead><tr><th>Joint</th>"
+        "<th>error RMS</th><th>error max |·|</th><th>torque peak |τ|</th><th>torque RMS</th>"
+        "<th>torque bound</th><th>limit contacts</th></tr></thead><tbody>\n";
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      out += "<tr><th scope=\"row\">" + esc(joints[i]) + "</th>";
+      out += element_td(m, "joint_error.per_joint.rms", i, "rad");
+      out += element_td(m, "joint_error.per_joint.max_abs", i, "rad");
+      out += element_td(m, "torque.per_joint.peak_abs", i, "N·m");
+      out += element_td(m, "torque.per_joint.rms", i, "N·m");
+      out += element_td(m, "torque.tau_max", i, "N·m");
+      out += element_td(m, "limits.per_joint_contacts", i, "") + "</tr>\n";
+    }
+    out += "</tbody></table>\n";
+  }
+  out += "<h3>Effort</h3>\n";
+  out +=
+      facts_table(m, {{"peak |τ|", "torque.peak_abs", "N·m"},
+                      {"RMS |τ|", "torque.rms", "N·m"},
+                      {"∫|τ|² dt", "torque.integral_squared", "N²·m²·s"},
+                      {"fraction of frames at the torque bound", "torque.saturation_fraction", ""},
+                      {"torque bounds", "torque.tau_max", "N·m"}});
+  out += "<h3>Joint limits</h3>\n";
+  out += facts_table(m, {{"contacts (entries into a limit)", "limits.contacts", ""},
+                         {"time at a limit", "limits.time_at_limit", "s"}});
+  return out + "</section>\n";
+}
+
+std::string endpoint_section(const Json& m) {
+  std::string out = "<section id=\"endpoint\">\n<h2>Endpoint</h2>\n";
+  out +=
+      facts_table(m, {{"start", "endpoint.start", "m"},
+                      {"final", "endpoint.final", "m"},
+                      {"target", "endpoint.target", "m"},
+                      {"final error", "endpoint.final_error", "m"},
+                      {"tolerance", "endpoint.tolerance", "m"},
+                      {"reached", "endpoint.reached", ""},
+                      {"first time within tolerance", "endpoint.first_time_within_tolerance", "s"},
+                      {"settle time", "endpoint.settle_time", "s"},
+                      {"overshoot", "endpoint.overshoot", "m"},
+                      {"smallest error", "endpoint.min_error", "m"}});
+  out += "<h3>Tracking error p(q) − p_r</h3>\n";
+  out += facts_table(m, {{"RMS |e|", "endpoint_error.rms_norm", "m"},
+                         {"max |e|", "endpoint_error.max_norm", "m"},
+                         {"mean |e|", "endpoint_error.mean_norm", "m"},
+                         {"final |e|", "endpoint_error.final_norm", "m"},
+                         {"IAE ∫|e| dt", "endpoint_error.iae", "m·s"},
+                         {"ISE ∫|e|² dt", "endpoint_error.ise", "m²·s"},
+                         {"ITAE ∫t|e| dt", "endpoint_error.itae", "m·s²"}});
+  const std::vector<std::string> axes = columns_at(m, "endpoint_error.per_axis.columns");
+  if (!axes.empty()) {
+    out +=
+        "<table id=\"per-axis\"><thead><tr><th>Axis</th><th>error RMS</th>"
+        "<th>error max |·|</th></tr></thead><tbody>\n";
+    for (std::size_t i = 0; i < axes.size(); ++i)
+      out += "<tr><th scope=\"row\">" + esc(axes[i]) + "</th>" +
+             element_td(m, "endpoint_error.per_axis.rms", i, "m") +
+             element_td(m, "endpoint_error.per_axis.max_abs", i, "m") + "</tr>\n";
+    out += "</tbody></table>\n";
+  }
+  return out + "</section>\n";
+}
+
+/// NLopt result codes by number (nlopt.h), so the status counts read as names.
+std::string_view nlopt_code_name(std::string_view code) {
+  static const std::pair<std::string_view, std::string_view> names[] = {
+      {"1", "success"},           {"2", "stopval reached"},    {"3", "ftol reached"},
+      {"4", "xtol reached"},      {"5", "maxeval reached"},    {"6", "maxtime reached"},
+      {"-1", "failure"},          {"-2", "invalid arguments"}, {"-3", "out of memory"},
+      {"-4", "roundoff limited"}, {"-5", "forced stop"}};
+  for (const auto& [k, v] : names)
+    if (k == code) return v;
+  return "";
+}
+
+std::string solver_section(const Json& m) {
+  std::string out = "<section id=\"solvers\">\n<h2>Reference and solver health</h2>\n";
+  out += "<h3>Inverse kinematics</h3>\n";
+  out += facts_table(m, {{"IK samples", "ik.samples", ""},
+                         {"samples not converged", "ik.not_converged", ""},
+                         {"largest residual", "ik.max_residual", "m"}});
+  out += "<h3>MPC</h3>\n";
+  const Json* mpc = find_path(m, "mpc");
+  if (!mpc || mpc->is_null()) {
+    out += "<p class=\"note\" id=\"no-mpc\">This run used no MPC controller.</p>\n";
+    return out + "</section>\n";
+  }
+  out += "<div id=\"mpc\">";
+  out += facts_table(m, {{"solves", "mpc.solves", ""},
+                         {"solve time mean", "mpc.solve_time_mean", "s"},
+                         {"solve time p95", "mpc.solve_time_p95", "s"},
+                         {"solve time max", "mpc.solve_time_max", "s"},
+                         {"objective evaluations per solve (mean)", "mpc.evaluations_mean", ""},
+                         {"fallbacks", "mpc.fallbacks", ""},
+                         {"largest constraint violation", "mpc.max_violation", ""}});
+  const Json* counts = find_path(m, "mpc.status_counts");
+  if (counts && counts->is_object() && !counts->empty()) {
+    out +=
+        "<table id=\"mpc-status\"><thead><tr><th>NLopt result</th><th>solves</th></tr>"
+        "</thead><tbody>\n";
+    for (const auto& [code, n] : counts->items()) {
+      const std::string_view name = nlopt_code_name(code);
+      out += "<tr><td><code>" + esc(code) + "</code>" +
+             (name.empty() ? std::string{} : " " + std::string(name)) + "</td><td class=\"num\">" +
+             esc(readable(n, "")) + "</td></tr>\n";
+    }
+    out += "</tbody></table>\n";
+  }
+  return out + "</div>\n</section>\n";
+}
+
+std::string unavailable_section(const Json& m) {
+  const Json* u = find_path(m, "unavailable");
+  if (!u || !u->is_object() || u->empty()) return {};
+  std::string out = "<section id=\"unavailable\">\n<h2>Metrics not available</h2>\n<ul>\n";
+  for (const auto& [path, why] : u->items())
+    out += "<li><code>" + esc(path) +
+           "</code>: " + esc(why.is_string() ? why.get<std::string>() : json_text(why)) + "</li>\n";
+  return out + "</ul>\n</section>\n";
+}
+
+std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
+  std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n<div class=\"figures\">\n";
+  int shown = 0;
+  std::string why;
+  if (auto path = embed_png(run_dir / "path.png", why)) {
+    stats.path_bytes += path->uri.size();
+    out += "<figure id=\"fig-path\">" + img_tag(*path, "endpoint path") +
+           "<figcaption>path.png: the endpoint path against the reference, with the start, the "
+           "target and ghosted arm poses.</figcaption></figure>\n";
+    ++shown;
+  } else {
+    stats.skipped.push_back("path.png: " + why);
+  }
+  for (const fs::path& file : list_plots(run_dir)) {
+    const std::string name = "plots/" + file.filename().string();
+    if (auto plot = embed_png(file, why)) {
+      stats.plot_bytes += plot->uri.size();
+      out += "<figure class=\"plot\">" + img_tag(*plot, name) + "<figcaption>" + esc(name) + ": " +
+             esc(plot_caption(file.stem().string())) + "</figcaption></figure>\n";
+      ++shown;
+    } else {
+      stats.skipped.push_back(name + ": " + why);
+    }
+  }
+  out += "</div>\n";
+  if (shown == 0)
+    out +=
+        "<p class=\"note\" id=\"no-figures\">This run folder has no path.png or plots "
+        "(e.g. a run with --no-render).</p>\n";
+  return out + "</section>\n";
+}
+
+std::string animation_section(const ReportPage& page, ReportStats& stats, std::string& data) {
+  std::string out = "<section id=\"animation\">\n<h2>Animation</h2>\n";
+  const std::vector<fs::path> files = list_frames(page.run_dir);
+  stats.frames_found = files.size();
+  if (files.empty()) {
+    out +=
+        "<p class=\"note\" id=\"no-frames\">This run folder has no animation frames "
+        "(e.g. a run with --no-render, or frames = false).</p>\n";
+    return out + "</section>\n";
+  }
+  const std::vector<std::size_t> picked = pick_frames(files.size(), page.max_frames);
+  const bool exact_times = page.frame_times.size() == files.size();
+  const double final_time = number_at(page.metrics, "run.final_time").value_or(0.0);
+  auto time_of = [&](std::size_t k) {
+    if (exact_times) return page.frame_times[k];
+    return files.size() > 1 ? final_time * static_cast<double>(k) / (files.size() - 1) : 0.0;
+  };
+
+  std::string imgs;
+  Json times = Json::array(), numbers = Json::array();
+  std::string why;
+  for (const std::size_t k : picked) {
+    auto frame = embed_png(files[k], why);
+    if (!frame) {
+      stats.skipped.push_back("frames/" + files[k].filename().string() + ": " + why);
+      continue;
+    }
+    stats.frame_bytes += frame->uri.size();
+    const bool first = times.empty();
+    imgs += img_tag(*frame, "frame " + std::to_string(k + 1),
+                    std::string("class=\"frame\"") + (first ? "" : " hidden")) +
+            "\n";
+    times.push_back(time_of(k));
+    numbers.push_back(k + 1);
+  }
+  stats.frames_shown = times.size();
+  if (times.empty()) {
+    out += "<p class=\"note\" id=\"no-frames\">No frame of this run could be embedded.</p>\n";
+    return out + "</section>\n";
+  }
+  out += "<p class=\"note\" id=\"frame-count\">Showing " + std::to_string(times.size()) + " of " +
+         std::to_string(files.size()) + " frames" +
+         (times.size() < files.size()
+              ? " (evenly spaced; at most " + std::to_string(page.max_frames) + " are embedded)"
+              : std::string{}) +
+         (exact_times ? "." : "; frame times are approximate (spread evenly over the run).") +
+         "</p>\n";
+  out += "<div class=\"player\"><div class=\"stage\" id=\"frames\">\n" + imgs + "</div>\n";
+  out +=
+      "<div class=\"controls\"><button type=\"button\" id=\"play\">Play</button>"
+      "<input type=\"range\" id=\"seek\" min=\"0\" max=\"" +
+      std::to_string(times.size() - 1) +
+      "\" value=\"0\" step=\"1\" aria-label=\"frame\">"
+      "<output id=\"frame-time\" for=\"seek\"></output>"
+      "<label>speed <select id=\"speed\"><option value=\"0.1\">0.1×</option>"
+      "<option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option>"
+      "<option value=\"1\" selected>1×</option><option value=\"2\">2×</option>"
+      "<option value=\"4\">4×</option></select></label></div></div>\n";
+  data = script_json(Json{{"times", times}, {"frames", numbers}, {"total", files.size()}});
+  return out + "</section>\n";
+}
+
+std::string scenario_section(const ReportPage& page) {
+  std::string out = "<section id=\"scenario\">\n<h2>Resolved scenario</h2>\n";
+  if (page.scenario_toml.empty())
+    return out + "<p class=\"note\">The resolved scenario was not provided.</p>\n</section>\n";
+  return out + "<pre id=\"scenario-toml\"><code>" + esc(page.scenario_toml) +
+         "</code></pre>\n</section>\n";
+}
+
+std::string provenance_section(const Json& m) {
+  std::string out = "<section id=\"provenance\">\n<h2>Provenance</h2>\n";
+  out += facts_table(m, {{"program", "context.program", ""},
+                         {"version", "context.version", ""},
+                         {"git revision", "context.git_revision", ""},
+                         {"build type", "context.build_type", ""},
+                         {"renderer", "context.renderer", ""},
+                         {"log file", "context.log_file", ""},
+                         {"producer", "context.producer", ""},
+                         {"created at", "context.created_at", ""},
+                         {"scenario SHA-256", "context.scenario_sha256", ""}});
+  const Json* wall = find_path(m, "context.wall_time_s");
+  if (wall && wall->is_object() && !wall->empty()) {
+    out +=
+        "<h3>Wall time per stage</h3>\n<table id=\"wall-time\"><thead><tr><th>stage</th>"
+        "<th>wall time</th></tr></thead><tbody>\n";
+    double total = 0.0;
+    for (const auto& [stage, t] : wall->items()) {
+      out += "<tr><td>" + esc(stage) + "</td><td class=\"num\" title=\"" + esc(json_text(t)) +
+             "\">" + esc(readable(t, "s")) + "</td></tr>\n";
+      if (t.is_number()) total += t.get<double>();
+    }
+    out += "<tr><th scope=\"row\">total</th><td class=\"num\">" + esc(format_readable(total)) +
+           " s</td></tr>\n</tbody></table>\n";
+  }
+  return out + "</section>\n";
+}
+
+constexpr std::string_view kPlayerCss = R"css(
+.player{display:inline-block;max-width:100%}
+.stage img{display:block;max-width:100%;height:auto;border:1px solid var(--line);
+box-sizing:content-box}
+.stage img[hidden]{display:none}
+.controls{display:flex;gap:12px;align-items:center;margin-top:8px;flex-wrap:wrap}
+.controls input[type=range]{flex:1;min-width:220px}
+.controls output{font-variant-numeric:tabular-nums;min-width:200px}
+button{font:inherit;padding:4px 14px;border:1px solid var(--accent);border-radius:6px;
+background:var(--accent);color:#fff;cursor:pointer}
+header{display:flex;align-items:baseline;gap:16px;flex-wrap:wrap}
+.figures{display:grid;grid-template-columns:repeat(auto-fill,minmax(460px,1fr));gap:14px}
+tr.pass td{color:var(--fg)}
+)css";
+
+// The animation player: shows one frame <img> at a time and plays them at the simulated times
+// (scaled by the speed), so playback speed does not depend on how many frames are embedded.
+constexpr std::string_view kPlayerJs = R"js(
+(function () {
+  'use strict';
+  var stage = document.getElementById('frames');
+  var dataNode = document.getElementById('frame-data');
+  if (!stage || !dataNode) return;
+  var data = JSON.parse(dataNode.textContent);
+  var imgs = stage.querySelectorAll('img.frame');
+  var times = data.times, n = imgs.length;
+  var play = document.getElementById('play'), seek = document.getElementById('seek');
+  var label = document.getElementById('frame-time'), speed = document.getElementById('speed');
+  var current = 0, playing = false, startTime = 0, startWall = 0;
+  function show(i) {
+    imgs[current].hidden = true;
+    current = i;
+    imgs[i].hidden = false;
+    seek.value = String(i);
+    stage.dataset.current = String(i);
+    label.textContent = 't = ' + times[i].toFixed(3) + ' s (frame ' + data.frames[i] + ' of ' +
+        data.total + ')';
+  }
+  // The last shown frame whose time is not after t.
+  function frameAt(t) {
+    var lo = 0, hi = n - 1;
+    while (lo < hi) {
+      var mid = (lo + hi + 1) >> 1;
+      if (times[mid] <= t) lo = mid; else hi = mid - 1;
+    }
+    return lo;
+  }
+  // Playback runs on timers, not requestAnimationFrame: each tick shows the frame due at the
+  // current simulated time and sleeps until the next one is due (timers also run in headless
+  // browsers, where animation frames are not produced).
+  var timer = 0;
+  function restartClock() { startTime = times[current]; startWall = performance.now(); }
+  function stop() {
+    playing = false;
+    clearTimeout(timer);
+    play.textContent = 'Play';
+  }
+  function rate() { return Number(speed.value) || 1; }
+  function tick() {
+    if (!playing) return;
+    var t = startTime + (performance.now() - startWall) / 1000 * rate();
+    if (t >= times[n - 1]) { show(n - 1); stop(); return; }
+    var i = frameAt(t);
+    if (i !== current) show(i);
+    var wait = (times[i + 1] - t) / rate() * 1000;
+    timer = setTimeout(tick, Math.max(4, Math.min(wait, 250)));
+  }
+  function start() {
+    if (current === n - 1) show(0);
+    playing = true;
+    play.textContent = 'Pause';
+    restartClock();
+    tick();
+  }
+  play.addEventListener('click', function () { if (playing) stop(); else start(); });
+  seek.addEventListener('input', function () { show(Number(seek.value)); restartClock(); });
+  speed.addEventListener('change', restartClock);
+  show(0);
+})();
+)js";
+
+}  // namespace
+
+std::vector<fs::path> list_frames(const fs::path& run_dir) {
+  std::vector<std::pair<long long, fs::path>> numbered;
+  std::error_code ec;
+  for (fs::directory_iterator it(run_dir / "frames", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    constexpr std::string_view prefix = "frame_", suffix = ".png";
+    if (name.size() <= prefix.size() + suffix.size() || !name.starts_with(prefix) ||
+        !name.ends_with(suffix))
+      continue;
+    const std::string_view digits(name.data() + prefix.size(),
+                                  name.size() - prefix.size() - suffix.size());
+    long long number = 0;
+    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), number);
+    if (r.ec != std::errc{} || r.ptr != digits.data() + digits.size()) continue;
+    numbered.emplace_back(number, it->path());
+  }
+  std::sort(numbered.begin(), numbered.end());
+  std::vector<fs::path> files;
+  files.reserve(numbered.size());
+  for (auto& [number, path] : numbered)
+    files.push_back(std::move(path));
+  return files;
+}
+
+std::vector<std::size_t> pick_frames(std::size_t total, int max_shown) {
+  std::vector<std::size_t> picked;
+  if (total == 0 || max_shown <= 0) return picked;
+  const std::size_t m = std::min(total, static_cast<std::size_t>(max_shown));
+  if (m == 1) return {0};
+  picked.reserve(m);
+  // k_j = round(j·(total−1)/(m−1)): first and last included; strictly increasing because the
+  // spacing (total−1)/(m−1) is at least 1 when m ≤ total.
+  for (std::size_t j = 0; j < m; ++j)
+    picked.push_back((j * (total - 1) * 2 + (m - 1)) / (2 * (m - 1)));
+  return picked;
+}
+
+std::string report_html(const ReportPage& page, ReportStats* stats_out) {
+  const Json& m = page.metrics;
+  const Json* version = m.is_object() ? find_path(m, "schema_version") : nullptr;
+  if (!version || !version->is_number_integer() || version->get<std::int64_t>() != 1)
+    throw std::invalid_argument(
+        "report_html: expected a metrics document with schema_version 1, got " +
+        (version ? "schema_version " + json_text(*version)
+                 : std::string(m.is_object() ? "no schema_version"
+                                             : "a JSON " + std::string(m.type_name()))));
+  ReportStats stats;
+  const std::string scenario = string_at(m, "context.scenario", "unnamed scenario");
+  const std::string title = page.title.empty() ? "skelarm report — " + scenario : page.title;
+  const bool passed = bool_at(m, "passed", false);
+
+  std::string frame_data;
+  const std::string animation = animation_section(page, stats, frame_data);
+  const std::string figures = figures_section(page.run_dir, stats);
+
+  std::string out = detail::page_open(title, kPlayerCss);
+  out += "<main>\n<header><h1>" + esc(title) + "</h1><span class=\"badge " +
+         (passed ? "pass" : "fail") + "\">" + (passed ? "PASS" : "FAIL") + "</span></header>\n";
+  out += "<p class=\"note\">Scenario <strong id=\"scenario-name\">" + esc(scenario) +
+         "</strong>, controller <strong>" + esc(string_at(m, "run.controller", "?")) +
+         "</strong>, task <strong>" + esc(string_at(m, "run.task", "?")) + "</strong>.</p>\n";
+  out += divergence_banner(m);
+  out += summary_section(m);
+  out += animation;
+  out += figures;
+  out += joints_section(m);
+  out += endpoint_section(m);
+  out += solver_section(m);
+  out += unavailable_section(m);
+  if (!stats.skipped.empty()) {
+    out += "<section id=\"skipped\">\n<h2>Images left out</h2>\n<ul>\n";
+    for (const std::string& s : stats.skipped)
+      out += "<li>" + esc(s) + "</li>\n";
+    out += "</ul>\n</section>\n";
+  }
+  out += scenario_section(page);
+  out += provenance_section(m);
+  out += "</main>\n<footer>Written by " + esc(string_at(m, "context.program", "skelarm")) + " " +
+         esc(string_at(m, "context.version")) + " (" + esc(string_at(m, "context.producer")) +
+         ") at " + esc(string_at(m, "context.created_at", "an unknown time")) +
+         ". This page is self-contained: it loads nothing from a network.</footer>\n";
+  if (!frame_data.empty())
+    out += "<script type=\"application/json\" id=\"frame-data\">" + frame_data + "</script>\n";
+  out += detail::page_close(frame_data.empty() ? std::string_view{} : kPlayerJs);
+
+  stats.total_bytes = out.size();
+  if (stats_out) *stats_out = std::move(stats);
+  return out;
+}
+
+}  // namespace skelarm::report

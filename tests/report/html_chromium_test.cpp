@@ -1,0 +1,311 @@
+// report.html and the batch index.html in a real browser: Debian's chromium, headless, with no
+// network. Each page must finish its load-time self-check (data-ready="1") with no broken image
+// and no console message, the screenshot must show the page and its images, and the player and
+// the sort buttons must work. Skipped with a warning when /usr/bin/chromium is absent.
+
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "render/png.hpp"
+#include "report/batch.hpp"
+#include "report/html.hpp"
+#include "report/html_fixture.hpp"
+#include "report/html_text.hpp"
+
+namespace fs = std::filesystem;
+using skelarm::test::html::Json;
+
+namespace {
+
+constexpr const char* kChromium = "/usr/bin/chromium";
+// Virtual time the browser lets the page run (ms): loading data: images and the load event take
+// far less; the probe scripts below wait 500 ms of it.
+constexpr int kVirtualTimeMs = 3000;
+// Wall-clock limit of one browser run (s); a normal run takes about one second.
+constexpr int kTimeoutS = 60;
+
+struct Browser {
+  int exit_code{-1};
+  std::string dom;  ///< --dump-dom output
+  std::string log;  ///< stderr with --enable-logging=stderr
+};
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string file_url(const fs::path& file) {
+  return "file://" + skelarm::report::url_path_escape(fs::absolute(file).generic_string());
+}
+
+/// Runs headless chromium on `page` with `mode` ("--dump-dom" or "--screenshot=…") in a fresh
+/// profile folder, so no state is shared between runs.
+Browser run_chromium(const fs::path& page, const std::string& mode) {
+  static int run = 0;
+  const fs::path work = page.parent_path() / ("chromium_" + std::to_string(run++));
+  fs::create_directories(work / "profile");
+  const std::string cmd =
+      "timeout " + std::to_string(kTimeoutS) + " " + kChromium +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync"
+      " --user-data-dir=" +
+      quote((work / "profile").string()) +
+      " --virtual-time-budget=" + std::to_string(kVirtualTimeMs) +
+      " --enable-logging=stderr --v=0 --window-size=1280,2400 " + mode + " " +
+      quote(file_url(page)) + " > " + quote((work / "dom.html").string()) + " 2> " +
+      quote((work / "log.txt").string());
+  const int status = std::system(cmd.c_str());
+  Browser b;
+  b.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  b.dom = skelarm::test::html::read_text(work / "dom.html");
+  b.log = skelarm::test::html::read_text(work / "log.txt");
+  return b;
+}
+
+/// Console lines chromium logged for `page` (uncaught exceptions, console.* calls, CSP
+/// violations); chromium logs them all at INFO level as "CONSOLE(line)] "text", source: URL".
+std::vector<std::string> console_lines(const Browser& b, const fs::path& page) {
+  std::vector<std::string> lines;
+  std::istringstream in(b.log);
+  const std::string source = "source: " + file_url(page);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(":CONSOLE") != std::string::npos &&
+        (line.find(source) != std::string::npos || line.find("Uncaught") != std::string::npos))
+      lines.push_back(line);
+  return lines;
+}
+
+/// The value of attribute `name` on <body> in the dumped DOM (entities &quot; &amp; undone), or
+/// nullopt.
+std::optional<std::string> body_attribute(const std::string& dom, const std::string& name) {
+  const std::regex body("<body[^>]*\\s" + name + "=\"([^\"]*)\"");
+  std::smatch m;
+  if (!std::regex_search(dom, m, body)) return std::nullopt;
+  std::string v = m[1].str();
+  for (const auto& [entity, c] : {std::pair<std::string, std::string>{"&quot;", "\""},
+                                  {"&lt;", "<"},
+                                  {"&gt;", ">"},
+                                  {"&amp;", "&"}})
+    for (auto p = v.find(entity); p != std::string::npos; p = v.find(entity, p + 1))
+      v.replace(p, entity.size(), c);
+  return v;
+}
+
+void check_loaded_cleanly(const Browser& b, const fs::path& page) {
+  INFO("chromium stderr:\n" << b.log.substr(0, 4000));
+  CHECK(b.exit_code == 0);
+  CHECK(body_attribute(b.dom, "data-ready") == "1");
+  CHECK(body_attribute(b.dom, "data-broken-images") == "0");
+  CHECK(console_lines(b, page).empty());
+}
+
+/// Pixels of `image` within `tol` of `rgb` in every channel.
+long count_colour(const skelarm::render::Image& image, std::array<std::uint8_t, 3> rgb, int tol) {
+  long n = 0;
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+    bool near = true;
+    for (int c = 0; c < 3; ++c)
+      near = near && std::abs(image.rgb[i + c] - rgb[c]) <= tol;
+    n += near;
+  }
+  return n;
+}
+
+// Screen colours of the images may differ from the file's by colour management rounding.
+constexpr int kColourTol = 3;
+
+/// Checks a screenshot is a real page: many colours (text is antialiased), not one flat fill.
+void check_not_blank(const skelarm::render::Image& shot) {
+  std::vector<bool> seen(1 << 15, false);
+  long distinct = 0;
+  for (std::size_t i = 0; i + 2 < shot.rgb.size(); i += 3) {
+    const int key = (shot.rgb[i] >> 3) << 10 | (shot.rgb[i + 1] >> 3) << 5 | shot.rgb[i + 2] >> 3;
+    if (!seen[key]) {
+      seen[key] = true;
+      ++distinct;
+    }
+  }
+  // A blank page has 1 colour; a page of text and badges has dozens even at 5 bits per channel.
+  CHECK(distinct >= 20);
+}
+
+bool have_chromium() {
+  if (fs::exists(kChromium)) return true;
+  WARN(kChromium << " not found: headless browser test skipped");
+  return false;
+}
+
+// Appended to a page to drive it like a user after the load event; results go to
+// body[data-probe] as JSON.
+const std::string kPlayerProbe = R"js(<script>
+window.addEventListener('load', function () {
+  var r = {};
+  var seek = document.getElementById('seek'), stage = document.getElementById('frames');
+  seek.value = '3';
+  seek.dispatchEvent(new Event('input'));
+  r.afterSeek = Number(stage.dataset.current);
+  r.visible = Array.prototype.filter.call(stage.querySelectorAll('img'),
+      function (i) { return !i.hidden; }).length;
+  r.label = document.getElementById('frame-time').textContent;
+  document.getElementById('play').click();
+  r.button = document.getElementById('play').textContent;
+  setTimeout(function () {
+    r.afterPlay = Number(stage.dataset.current);
+    document.body.dataset.probe = JSON.stringify(r);
+    throw new Error('skelarm-probe');
+  }, 500);
+});
+</script>
+)js";
+
+const std::string kSortProbe = R"js(<script>
+window.addEventListener('load', function () {
+  function order() {
+    return Array.prototype.map.call(document.querySelectorAll('#runs tbody tr'),
+        function (tr) { return tr.dataset.run; });
+  }
+  var buttons = document.querySelectorAll('#runs thead button.sort');
+  var r = {};
+  buttons[4].click();  r.errorUp = order();
+  buttons[4].click();  r.errorDown = order();
+  buttons[9].click();  r.settleUp = order();
+  buttons[9].click();  r.settleDown = order();
+  r.ariaSort = buttons[9].parentNode.getAttribute('aria-sort');
+  document.body.dataset.probe = JSON.stringify(r);
+});
+</script>
+)js";
+
+std::string with_probe(std::string html, const std::string& probe) {
+  const auto at = html.rfind("</body>");
+  REQUIRE(at != std::string::npos);
+  return html.insert(at, probe);
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  skelarm::test::html::write_bytes(file, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
+skelarm::report::ReportPage fixture_page(const fs::path& dir) {
+  skelarm::report::ReportPage page;
+  page.metrics = skelarm::test::html::sample_mpc_metrics();
+  page.metrics["context"]["scenario"] = "<script>alert(1)</script>";
+  page.run_dir = dir;
+  page.scenario_toml = "[task]\ntype = \"reaching\"\n";
+  for (int k = 0; k < 10; ++k)
+    page.frame_times.push_back(0.1 * k);
+  return page;
+}
+
+}  // namespace
+
+TEST_CASE("report.html loads in headless chromium with every image and no error",
+          "[html][chromium]") {
+  if (!have_chromium()) return;
+  const fs::path dir = skelarm::test::html::make_run_folder("chromium_report", 10);
+  const fs::path page = dir / "report.html";
+  write_text(page, skelarm::report::report_html(fixture_page(dir)));
+
+  const Browser dom = run_chromium(page, "--dump-dom");
+  check_loaded_cleanly(dom, page);
+  // The hostile scenario name stayed text: the DOM has the page's two scripts only.
+  CHECK(skelarm::test::html::count(dom.dom, "<script") == 2);
+  CHECK(dom.dom.find("&lt;script&gt;alert(1)&lt;/script&gt;") != std::string::npos);
+
+  const fs::path shot_file = dir / "shot.png";
+  const Browser shot = run_chromium(page, "--screenshot=" + quote(shot_file.string()));
+  INFO("chromium stderr:\n" << shot.log.substr(0, 4000));
+  CHECK(shot.exit_code == 0);
+  CHECK(console_lines(shot, page).empty());
+  REQUIRE(fs::exists(shot_file));
+  const skelarm::render::Image image = skelarm::render::read_png(shot_file);
+  CHECK(image.width == 1280);
+  CHECK(image.height == 2400);
+  check_not_blank(image);
+  // path.png and the plots were painted; of the frames only the first (green 20) is visible.
+  // Interior of a 64×48 frame with a 1-pixel border: 62·46 pixels.
+  const long frame_pixels = 62 * 46;
+  auto frame_colour = skelarm::test::html::kFrameColour;
+  CHECK(count_colour(image, frame_colour, kColourTol) == frame_pixels);
+  frame_colour[1] = 30;
+  CHECK(count_colour(image, frame_colour, kColourTol) == 0);
+  CHECK(count_colour(image, skelarm::test::html::kPathColour, kColourTol) == 126 * 94);
+  CHECK(count_colour(image, skelarm::test::html::kPlotColour, kColourTol) == 2 * 126 * 46);
+}
+
+TEST_CASE(
+    "in chromium the player seeks and plays, and the checks catch broken images and "
+    "errors",
+    "[html][chromium]") {
+  if (!have_chromium()) return;
+  const fs::path dir = skelarm::test::html::make_run_folder("chromium_probe", 10);
+  // A PNG whose header is fine but whose data is cut off: embedded, but the browser cannot
+  // decode it, and the self-check must count it.
+  auto png = skelarm::test::html::solid_png(16, 16, skelarm::test::html::kPathColour);
+  png.resize(40);
+  skelarm::test::html::write_bytes(dir / "path.png", png);
+  const fs::path page = dir / "report.html";
+  write_text(page, with_probe(skelarm::report::report_html(fixture_page(dir)), kPlayerProbe));
+
+  const Browser b = run_chromium(page, "--dump-dom");
+  INFO("chromium stderr:\n" << b.log.substr(0, 4000));
+  CHECK(body_attribute(b.dom, "data-ready") == "1");
+  CHECK(body_attribute(b.dom, "data-broken-images") == "1");
+  // The probe's deliberate exception is seen, so a real one would be too.
+  const auto lines = console_lines(b, page);
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0].find("Uncaught Error: skelarm-probe") != std::string::npos);
+
+  const auto probe = body_attribute(b.dom, "data-probe");
+  REQUIRE(probe);
+  const Json r = Json::parse(*probe);
+  CHECK(r["afterSeek"] == 3);
+  CHECK(r["visible"] == 1);
+  CHECK(r["label"] == "t = 0.300 s (frame 4 of 10)");
+  CHECK(r["button"] == "Pause");
+  // 500 ms at 1× from t = 0.3 s reaches about t = 0.8 s (frames are 0.1 s apart); the browser's
+  // frame clock makes it a frame or two either way.
+  CHECK(r["afterPlay"].get<int>() >= 6);
+  CHECK(r["afterPlay"].get<int>() <= 9);
+}
+
+TEST_CASE("the batch index loads in chromium and its headings sort the runs", "[html][chromium]") {
+  if (!have_chromium()) return;
+  const fs::path dir = skelarm::test::html::scratch_folder("chromium_batch");
+  const auto rows = skelarm::test::html::controllers();
+  const fs::path page = dir / "index.html";
+  write_text(page, skelarm::report::batch_index_html(rows));
+
+  const fs::path shot_file = dir / "shot.png";
+  const Browser shot = run_chromium(page, "--screenshot=" + quote(shot_file.string()));
+  CHECK(shot.exit_code == 0);
+  CHECK(console_lines(shot, page).empty());
+  REQUIRE(fs::exists(shot_file));
+  check_not_blank(skelarm::render::read_png(shot_file));
+
+  const fs::path probed = dir / "probed.html";
+  write_text(probed, with_probe(skelarm::report::batch_index_html(rows), kSortProbe));
+  const Browser b = run_chromium(probed, "--dump-dom");
+  check_loaded_cleanly(b, probed);
+  const auto probe = body_attribute(b.dom, "data-probe");
+  REQUIRE(probe);
+  const Json r = Json::parse(*probe);
+  using L = std::vector<std::string>;
+  CHECK(r["errorUp"].get<L>() == L{"reach_ct", "reach_mpc", "reach_ff", "reach_pd"});
+  CHECK(r["errorDown"].get<L>() == L{"reach_pd", "reach_ff", "reach_mpc", "reach_ct"});
+  // Settle time: PD has none and stays last both ways; the FF/MPC tie keeps its order.
+  CHECK(r["settleUp"].get<L>() == L{"reach_ff", "reach_mpc", "reach_ct", "reach_pd"});
+  CHECK(r["settleDown"].get<L>() == L{"reach_ct", "reach_ff", "reach_mpc", "reach_pd"});
+  CHECK(r["ariaSort"] == "descending");
+}
