@@ -31,6 +31,8 @@ function(skelarm_target_defaults target)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(render)
+add_subdirectory(report)
 add_subdirectory(tools)
 if(SKELARM_FUZZ)
   add_subdirectory(tests/fuzz)

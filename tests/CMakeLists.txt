@@ -12,9 +12,11 @@ file(GLOB SKELARM_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/engine/${SKELARM_TEST_GLOB}.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/${SKELARM_TEST_GLOB}.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/render/${SKELARM_TEST_GLOB}.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/report/${SKELARM_TEST_GLOB}.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/tools/${SKELARM_TEST_GLOB}.cpp)
 add_executable(skelarm_tests ${SKELARM_TEST_SOURCES})
-target_link_libraries(skelarm_tests PRIVATE skelarm::engine skelarm::io Catch2::Catch2
+target_link_libraries(skelarm_tests PRIVATE skelarm::engine skelarm::io skelarm::render skelarm::report Catch2::Catch2
                                             nlohmann_json::nlohmann_json)
 target_compile_definitions(skelarm_tests PRIVATE
   SKELARM_REFERENCE_DIR="${SKELARM_REFERENCE_DIR}"

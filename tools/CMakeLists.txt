@@ -16,7 +16,7 @@ endif()
 file(GLOB SKELARM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(skelarm ${SKELARM_TOOL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp)
 target_include_directories(skelarm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skelarm PRIVATE skelarm::engine skelarm::io CLI11::CLI11
+target_link_libraries(skelarm PRIVATE skelarm::engine skelarm::io skelarm::render skelarm::report CLI11::CLI11
                                       nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(skelarm PRIVATE SKELARM_VERSION="${PROJECT_VERSION}"
                                            SKELARM_GIT_REVISION="${SKELARM_GIT_REVISION}"

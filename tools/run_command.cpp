@@ -19,6 +19,7 @@
 #include "engine/io/statelog_file.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/text.hpp"
+#include "products.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -60,6 +61,22 @@ class StagingFolder {
     if (had) fs::remove_all(old, ec);
   }
 
+  /// Move every entry of the staged folder into `out` (created when missing), replacing the
+  /// entries of the same name and keeping the others: re-rendering or re-reporting a saved
+  /// run's folder in place.
+  void commit_into() {
+    fs::create_directories(out_);
+    for (const fs::directory_entry& e : fs::directory_iterator(tmp_)) {
+      const fs::path target = out_ / e.path().filename();
+      std::error_code ec;
+      fs::remove_all(target, ec);
+      fs::rename(e.path(), target);
+    }
+    committed_ = true;
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+
  private:
   fs::path out_, tmp_;
   bool committed_{false};
@@ -87,6 +104,13 @@ MetaValue provenance() {
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
+}  // namespace
+
+void install_interrupt_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
 // The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative
 // recording path made absolute, so the copy runs from wherever it is.
 Scenario portable_scenario(const LoadedScenario& loaded) {
@@ -94,13 +118,6 @@ Scenario portable_scenario(const LoadedScenario& loaded) {
   io::make_task_file_absolute(
       s, loaded.directory.empty() ? fs::current_path() : fs::absolute(loaded.directory));
   return s;
-}
-
-}  // namespace
-
-void install_interrupt_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
 }
 
 LoadedScenario load_for_run(const std::optional<fs::path>& file,
@@ -184,6 +201,33 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
   return std::move(log);
 }
 
+namespace {
+
+// Run write_products inside the staging folder, turning its failures into CLI errors.
+ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log,
+                               const fs::path& dir, const ProductOptions& products,
+                               std::map<std::string, double> wall, const std::string& log_file) {
+  try {
+    return write_products(loaded, log, dir, products, std::move(wall), log_file);
+  } catch (const render::GlUnavailable& e) {
+    throw OutputError(std::string(e.what()) + " (--no-render skips the pictures)");
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
+  }
+}
+
+std::string failure_text(const ProductOutcome& p) {
+  std::string text;
+  for (const std::string& f : p.failures) text += "\n  FAILED " + f;
+  return text;
+}
+
+}  // namespace
+
 RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RunOutcome outcome;
@@ -198,6 +242,11 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   } catch (const std::exception& e) {
     throw OutputError(options.out.string() + ": cannot write the run's files: " + e.what());
   }
+  ProductOptions products = options.products;
+  products.quiet = options.quiet;
+  products.progress_label = options.progress_label;
+  const ProductOutcome p =
+      staged_products(loaded, log, staging.path(), products, {{"simulate", wall}}, "run.sklog.npz");
   staging.commit();
 
   std::ostringstream os;
@@ -210,11 +259,64 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
       os << buf;
     }
   }
-  char wall_text[32];
-  std::snprintf(wall_text, sizeof wall_text, ", %.1f ms", wall * 1e3);
-  os << wall_text << " -> " << options.out.string();
+  char wall_text[64];
+  std::snprintf(wall_text, sizeof wall_text, ", simulated in %.1f ms", wall * 1e3);
+  os << wall_text;
+  if (p.wall.count("render")) {
+    if (p.frames > 0)
+      std::snprintf(wall_text, sizeof wall_text, ", %ld frames + plots rendered in %.2f s", p.frames,
+                    p.wall.at("render"));
+    else
+      std::snprintf(wall_text, sizeof wall_text, ", plots rendered in %.2f s", p.wall.at("render"));
+    os << wall_text;
+  }
+  os << " -> " << options.out.string();
   if (outcome.status == RunStatus::diverged) {
     os << " (DIVERGED: " << reason << ")";
+    outcome.exit_code = 1;
+  }
+  if (!p.passed) {
+    os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")
+       << " FAILED)" << failure_text(p);
+    outcome.exit_code = 1;
+  }
+  outcome.summary = os.str();
+  outcome.metrics = p.metrics;
+  outcome.passed = p.passed;
+  return outcome;
+}
+
+RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
+                            const ProductOptions& products) {
+  const auto start = std::chrono::steady_clock::now();
+  const StateLog log = io::read_state_log(log_file);
+  const LoadedScenario loaded = scenario_from_log(log, log_file);
+  const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  StagingFolder staging(out);
+  ProductOptions options = products;
+  options.images_dir = out;
+  const ProductOutcome p =
+      staged_products(loaded, log, staging.path(), options, {{"load", load}}, log_file.string());
+  staging.commit_into();
+
+  RunOutcome outcome;
+  std::ostringstream os;
+  os << log_file.string() << ":";
+  if (products.render) os << " " << p.frames << " frames, path.png and plots";
+  if (products.report) os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
+  os << " -> " << out.string();
+  if (const MetaValue* run = log.extra.find("run"); run && run->is_table()) {
+    const MetaValue* status = run->find("status");
+    const auto* text = status ? std::get_if<std::string>(&status->value) : nullptr;
+    if (text && *text == "diverged") {
+      os << " (the run DIVERGED)";
+      outcome.status = RunStatus::diverged;
+      if (products.report) outcome.exit_code = 1;
+    }
+  }
+  if (products.report && !p.passed) {
+    os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")
+       << " FAILED)" << failure_text(p);
     outcome.exit_code = 1;
   }
   outcome.summary = os.str();

@@ -3,6 +3,7 @@
 /// run's folder atomically.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "engine/scenario.hpp"
 #include "engine/simulate.hpp"
 #include "engine/state_log.hpp"
+#include "render/canvas.hpp"
 
 namespace skelarm::cli {
 
@@ -30,6 +32,10 @@ struct LoadedScenario {
   std::string source;               ///< file name for messages
 };
 
+/// The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative
+/// recording path made absolute, so the copy runs from wherever it is.
+Scenario portable_scenario(const LoadedScenario& loaded);
+
 /// Load SCENARIO (or the built-in default when empty) and apply the overrides.
 LoadedScenario load_for_run(const std::optional<std::filesystem::path>& file,
                             const io::ScenarioOverrides& overrides);
@@ -37,10 +43,27 @@ LoadedScenario load_for_run(const std::optional<std::filesystem::path>& file,
 /// The scenario embedded in a log ([extra.source_config]); throws UsageError when there is none.
 LoadedScenario scenario_from_log(const StateLog& log, const std::filesystem::path& log_file);
 
+/// Command-line choices about the products.
+struct ProductOptions {
+  bool render{true};                        ///< frames, path.png, plots/
+  bool report{true};                        ///< metrics.json, junit.xml, report.html
+  std::optional<double> fps;                ///< overrides [render].fps
+  std::optional<std::pair<int, int>> size;  ///< overrides [render].size
+  std::optional<bool> frames;               ///< overrides [render].frames
+  render::Backend backend{render::Backend::automatic};
+  std::optional<std::filesystem::path> video;
+  std::vector<std::string> thresholds;  ///< "metric<=value" from the command line
+  bool quiet{false};
+  std::string progress_label;
+  /// Where report.html finds path.png, plots/ and frames/ when this call does not render them
+  /// (`report LOG` into a folder rendered earlier); empty = the output folder itself.
+  std::filesystem::path images_dir;
+};
+
 struct RunOptions {
   std::filesystem::path out;   ///< the run's own folder
   bool quiet{false};           ///< no progress on stderr
-  bool render{true};           ///< (rendering arrives with the render issue)
+  ProductOptions products;     ///< pictures and report
   std::string progress_label;  ///< prefix of the progress line
 };
 
@@ -48,12 +71,19 @@ struct RunOptions {
 struct RunOutcome {
   RunStatus status{RunStatus::ok};
   std::string summary;   ///< one line: frames, final error, wall time
-  int exit_code{0};      ///< 0 ok, 1 diverged
+  int exit_code{0};      ///< 0 ok, 1 diverged or a threshold failed
+  bool passed{true};     ///< every threshold passed (and not diverged)
+  nlohmann::ordered_json metrics;  ///< the metrics.json document (null without a report)
 };
 
 /// Simulate and write run.sklog.npz and scenario.toml into `options.out`, through a temporary
 /// folder beside it that is renamed into place (a failed or interrupted run leaves nothing).
 RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options);
+
+/// Render and/or report a saved log into `out` (created when missing; the products replace
+/// earlier ones of the same name, other files stay). Staged like run_and_write.
+RunOutcome products_for_log(const std::filesystem::path& log_file, const std::filesystem::path& out,
+                            const ProductOptions& products);
 
 /// The log of one simulated scenario with its metadata ([extra.source_config], [extra.run],
 /// [extra.provenance]) filled in.

@@ -1,6 +1,7 @@
 #include "run_subcommands.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,8 @@
 #include "engine/io/log_export.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "products.hpp"
+#include "report/batch.hpp"
 #include "run_command.hpp"
 
 namespace skelarm::cli {
@@ -25,15 +28,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Options about the products shared by run, rerun, batch, render and report.
+struct ProductArgs {
+  bool no_render{false}, no_frames{false};
+  double fps{0.0};
+  std::string size, backend{"auto"}, video;
+  std::vector<std::string> thresholds;
+};
+
 struct RunArgs {
   std::string scenario, out, controller, task, initial, pose;
-  bool no_render{false}, quiet{false};
+  bool quiet{false};
+  ProductArgs products;
 };
 
 struct LogArgs {
   std::string log, out, format, file, channels;
   int stride{1};
   bool quiet{false};
+  ProductArgs products;
 };
 
 struct BatchArgs {
@@ -41,7 +54,39 @@ struct BatchArgs {
   std::string out{"out/batch"};
   int jobs{0};
   bool quiet{false};
+  ProductArgs products;
 };
+
+std::pair<int, int> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw UsageError("--size: expected WIDTHxHEIGHT in pixels (16..8192 each), e.g. 1280x720, got \"" +
+                     text + "\"");
+  return {w, h};
+}
+
+ProductOptions products_of(const ProductArgs& a) {
+  ProductOptions p;
+  p.render = !a.no_render;
+  if (a.no_frames) p.frames = false;
+  if (a.fps > 0) p.fps = a.fps;
+  if (!a.size.empty()) p.size = parse_size(a.size);
+  try {
+    p.backend = render::parse_backend(a.backend);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--backend: ") + e.what());
+  }
+  if (!a.video.empty()) {
+    if (a.no_render || a.no_frames)
+      throw UsageError("--video needs the frames: it cannot be combined with --no-render or --no-frames");
+    p.video = fs::absolute(a.video);
+  }
+  p.thresholds = a.thresholds;
+  check_thresholds_syntax(p.thresholds);
+  return p;
+}
 
 std::vector<double> parse_pose(const std::string& text) {
   std::vector<double> v;
@@ -81,7 +126,7 @@ int run_command(const RunArgs& a) {
   RunOptions o;
   o.out = a.out.empty() ? fs::path("out") / loaded.scenario.name : fs::path(a.out);
   o.quiet = a.quiet;
-  o.render = !a.no_render;
+  o.products = products_of(a.products);
   return finish(run_and_write(loaded, o), a.quiet);
 }
 
@@ -93,6 +138,7 @@ int rerun_command(const LogArgs& a) {
   RunOptions o;
   o.out = a.out.empty() ? fs::path("out") / (loaded.scenario.name + "-rerun") : fs::path(a.out);
   o.quiet = a.quiet;
+  o.products = products_of(a.products);
   return finish(run_and_write(loaded, o), a.quiet);
 }
 
@@ -158,6 +204,38 @@ int export_command(const LogArgs& a) {
   return 0;
 }
 
+// Where `render LOG` / `report LOG` write by default: the folder of a run's own log, else
+// out/<log name>/.
+fs::path default_products_dir(const std::string& log) {
+  const fs::path p(log);
+  if (p.filename() == "run.sklog.npz") return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::string stem = p.filename().string();
+  for (const std::string ext : {".sklog.npz", ".npz"})
+    if (stem.size() > ext.size() && stem.ends_with(ext)) {
+      stem.resize(stem.size() - ext.size());
+      break;
+    }
+  return fs::path("out") / stem;
+}
+
+int render_command(const LogArgs& a) {
+  ProductOptions p = products_of(a.products);
+  p.render = true;
+  p.report = false;
+  p.quiet = a.quiet;
+  const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
+  return finish(products_for_log(a.log, out, p), a.quiet);
+}
+
+int report_command(const LogArgs& a) {
+  ProductOptions p = products_of(a.products);
+  p.render = false;
+  p.report = true;
+  p.quiet = a.quiet;
+  const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
+  return finish(products_for_log(a.log, out, p), a.quiet);
+}
+
 // One job of a batch: a scenario file with an optional controller override.
 struct BatchJob {
   fs::path scenario;
@@ -166,6 +244,8 @@ struct BatchJob {
 };
 
 int batch_command(const BatchArgs& a) {
+  const ProductOptions products = products_of(a.products);
+  if (products.video) throw UsageError("--video is for one run; batch does not take it");
   std::vector<BatchJob> jobs;
   for (const std::string& s : a.scenarios) {
     const std::string stem = fs::path(s).stem().string();
@@ -194,6 +274,7 @@ int batch_command(const BatchArgs& a) {
       std::min<std::size_t>(a.jobs > 0 ? static_cast<unsigned>(a.jobs) : hw, jobs.size()));
   std::atomic<std::size_t> next{0}, done{0};
   std::vector<int> codes(jobs.size(), 0);
+  std::vector<RunOutcome> outcomes(jobs.size());
   std::vector<std::string> errors(jobs.size());
   std::mutex print;
   auto worker = [&] {
@@ -201,9 +282,11 @@ int batch_command(const BatchArgs& a) {
       RunOptions o;
       o.out = fs::path(a.out) / jobs[i].folder;
       o.quiet = true;
+      o.products = products;
       try {
         const RunOutcome r = run_and_write(loaded[i], o);
         codes[i] = r.exit_code;
+        outcomes[i] = r;
         std::lock_guard lock(print);
         ++done;
         if (!a.quiet || r.exit_code != 0)
@@ -225,7 +308,55 @@ int batch_command(const BatchArgs& a) {
     if (!errors[i].empty()) std::cerr << "skelarm: " << jobs[i].folder << ": " << errors[i] << '\n';
     code = std::max(code, codes[i]);
   }
+  if (products.report) {
+    // The comparison page: one row per run, linking to its report (runs that failed to write
+    // have no metrics and show as such).
+    std::vector<report::BatchRow> rows;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      report::BatchRow row;
+      row.name = jobs[i].folder;
+      row.scenario = loaded[i].scenario.name;
+      row.controller = to_string(loaded[i].scenario.controller.type);
+      row.passed = errors[i].empty() && outcomes[i].passed && codes[i] == 0;
+      row.diverged = outcomes[i].status == RunStatus::diverged;
+      row.report = fs::path(jobs[i].folder) / "report.html";
+      row.metrics = outcomes[i].metrics;
+      rows.push_back(std::move(row));
+    }
+    try {
+      io::write_file_atomically(fs::path(a.out) / "summary.json",
+                                report::batch_summary(rows).dump(2) + "\n", "summary.json");
+      io::write_file_atomically(fs::path(a.out) / "index.html", report::batch_index_html(rows),
+                                "index.html");
+    } catch (const std::exception& e) {
+      throw OutputError(std::string("batch: cannot write the index: ") + e.what());
+    }
+    if (!a.quiet)
+      std::cerr << "batch: " << jobs.size() << " runs compared in "
+                << (fs::path(a.out) / "index.html").string() << '\n';
+  }
   return code;
+}
+
+void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool report) {
+  if (pictures) {
+    sub->add_flag("--no-render", a.no_render, "skip the pictures (frames, path.png, plots)");
+    sub->add_flag("--no-frames", a.no_frames, "skip the animation frames only");
+    sub->add_option("--fps", a.fps, "animation frames per simulated second (overrides [render].fps)")
+        ->type_name("N")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--size", a.size, "frame size in pixels (overrides [render].size)")
+        ->type_name("WxH");
+    sub->add_option("--backend", a.backend, "off-screen GL: auto (default), osmesa or egl")
+        ->type_name("B");
+    sub->add_option("--video", a.video, "also encode the frames into this .mp4 (needs ffmpeg)")
+        ->type_name("FILE.mp4");
+  }
+  if (report)
+    sub->add_option("--threshold", a.thresholds,
+                    "gate on a metric, e.g. endpoint.final_error<=0.002 or endpoint.reached==true "
+                    "(repeatable; adds to [report.thresholds])")
+        ->type_name("METRIC<=VALUE");
 }
 
 void add_run_options(CLI::App* sub, RunArgs& a) {
@@ -238,8 +369,8 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
       ->type_name("FILE");
   sub->add_option("--pose", a.pose, "initial joint angles in degrees, comma-separated")
       ->type_name("A1,...,An");
-  sub->add_flag("--no-render", a.no_render, "skip the pictures");
   sub->add_flag("--quiet", a.quiet, "no progress or summary on stderr");
+  add_product_options(sub, a.products, true, true);
 }
 
 }  // namespace
@@ -252,7 +383,7 @@ int run_default() {
 std::function<int()> add_run_subcommands(CLI::App& app) {
   auto ra = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand(
-      "run", "Simulate a scenario and write its folder: run.sklog.npz, scenario.toml");
+      "run", "Simulate a scenario and write its folder: log, scenario, pictures, metrics and report");
   run->add_option("SCENARIO", ra->scenario, "scenario TOML file (default: the built-in reach.toml)")
       ->type_name("FILE");
   add_run_options(run, *ra);
@@ -266,6 +397,7 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   rerun->add_option("LOG", rr->log, ".sklog.npz file")->type_name("FILE")->required();
   rerun->add_option("--out", rr->out, "the run's folder (default out/<name>-rerun/)")->type_name("DIR");
   rerun->add_flag("--quiet", rr->quiet, "no progress or summary on stderr");
+  add_product_options(rerun, rr->products, true, true);
   rerun->footer("Example:\n  skelarm rerun out/reach/run.sklog.npz --out out/reach-again");
 
   auto ec = std::make_shared<LogArgs>();
@@ -306,9 +438,38 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
                     "controller files; each scenario runs once with each (repeatable)")
       ->type_name("FILE");
   batch->add_flag("--quiet", ba->quiet, "only failures on stderr");
+  add_product_options(batch, ba->products, true, true);
   batch->footer(
       "Example:\n  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml "
       "--jobs 2 --out out/compare");
+
+  auto rd = std::make_shared<LogArgs>();
+  CLI::App* rend = app.add_subcommand(
+      "render", "Draw a saved log: frames/, path.png, plots/ (no re-simulation)");
+  rend->add_option("LOG", rd->log, ".sklog.npz file (ours or the reference implementation's)")
+      ->type_name("FILE")
+      ->required();
+  rend->add_option("--out", rd->out,
+                   "folder to write into (default: the log's folder for a run.sklog.npz, else "
+                   "out/<log name>/)")
+      ->type_name("DIR");
+  rend->add_flag("--quiet", rd->quiet, "no progress or summary on stderr");
+  add_product_options(rend, rd->products, true, false);
+  rend->footer("Example:\n  skelarm render out/reach/run.sklog.npz --fps 60 --size 1280x960");
+
+  auto rp = std::make_shared<LogArgs>();
+  CLI::App* rep = app.add_subcommand(
+      "report", "Metrics of a saved log: metrics.json, junit.xml, report.html (exit 1 on a failed threshold)");
+  rep->add_option("LOG", rp->log, ".sklog.npz file (ours or the reference implementation's)")
+      ->type_name("FILE")
+      ->required();
+  rep->add_option("--out", rp->out,
+                  "folder to write into (default: the log's folder for a run.sklog.npz, else "
+                  "out/<log name>/)")
+      ->type_name("DIR");
+  rep->add_flag("--quiet", rp->quiet, "no summary on stderr");
+  add_product_options(rep, rp->products, false, true);
+  rep->footer("Example:\n  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'");
 
   return [=]() -> int {
     install_interrupt_handlers();
@@ -317,6 +478,8 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
     if (export_config->parsed()) return export_config_command(*ec);
     if (exp->parsed()) return export_command(*ex);
     if (batch->parsed()) return batch_command(*ba);
+    if (rend->parsed()) return render_command(*rd);
+    if (rep->parsed()) return report_command(*rp);
     return -1;
   };
 }

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 file(GLOB SKELARM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(skelarm_bench ${SKELARM_BENCH_SOURCES})
-target_link_libraries(skelarm_bench PRIVATE skelarm::engine skelarm::io benchmark::benchmark_main)
+target_link_libraries(skelarm_bench PRIVATE skelarm::engine skelarm::io skelarm::render skelarm::report benchmark::benchmark_main)
 target_compile_definitions(skelarm_bench PRIVATE SKELARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 skelarm_target_defaults(skelarm_bench)

@@ -63,14 +63,21 @@ inline std::filesystem::path write_scratch_file(const std::string& name, const s
   return path;
 }
 
-/// Runs SKELARM_BINARY with `args` (no shell interpretation of them), in folder `cwd` when given.
+/// Runs SKELARM_BINARY with `args` (no shell interpretation of them), in folder `cwd` when given,
+/// with the environment assignments `env` ("NAME=value", shell-quoted here) added.
 inline RunResult run_skelarm(const std::vector<std::string>& args,
-                             const std::filesystem::path& cwd = {}) {
+                             const std::filesystem::path& cwd = {},
+                             const std::vector<std::string>& env = {}) {
   static std::atomic<int> counter{0};
   const int id = counter++;
   const auto out = scratch_dir() / ("stdout_" + std::to_string(id));
   const auto err = scratch_dir() / ("stderr_" + std::to_string(id));
   std::string cmd = cwd.empty() ? std::string() : "cd " + shell_quote(cwd.string()) + " && ";
+  if (!env.empty()) {
+    cmd += "env";
+    for (const std::string& e : env) cmd.append(" ").append(shell_quote(e));
+    cmd += " ";
+  }
   cmd += shell_quote(SKELARM_BINARY);
   for (const std::string& a : args)
     cmd.append(" ").append(shell_quote(a));

@@ -82,7 +82,9 @@ TEST_CASE("run --out, overrides, and determinism", "[cli][run]") {
   const auto pd = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "pd", "--controller",
                                      ctrl.string(), "--pose=30,60", "--quiet"}, dir);
   INFO(pd.err);
-  REQUIRE(pd.exit_code == 0);
+  // PD tracks worse than computed torque: the run finishes and fails reach.toml's thresholds.
+  REQUIRE(pd.exit_code == 1);
+  CHECK_THAT(pd.err, Catch::Contains("thresholds FAILED"));
   const StateLog lp = io::read_state_log(dir / "pd/run.sklog.npz");
   CHECK(lp.producer == "JointPD");
   CHECK_THAT(lp.at(lp.index("q"), 0)[1], Catch::Matchers::WithinAbs(60 * M_PI / 180, 1e-15));
