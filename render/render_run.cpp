@@ -62,9 +62,22 @@ std::string format_fps(double fps) {
 // ffmpeg encoding raw RGB frames from a pipe into an H.264 file. SIGPIPE is blocked on this
 // thread while the pipe is open, so an ffmpeg that exits early makes write() fail with EPIPE
 // (reported with ffmpeg's exit status) instead of killing the program.
+// ".NAME.tmp-PID.EXT" beside `file`.
+fs::path hidden_temporary(const fs::path& file) {
+  std::string name(1, '.');
+  name += file.stem().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += file.extension().string();
+  return file.parent_path() / name;
+}
+
 class VideoPipe {
  public:
-  VideoPipe(const fs::path& file, int width, int height, double fps) : file_(file) {
+  // ffmpeg writes a hidden temporary file beside FILE (same extension, so the container is
+  // the same) that finish() renames into place: a failed render leaves no half video.
+  VideoPipe(const fs::path& file, int width, int height, double fps)
+      : file_(file), tmp_(hidden_temporary(file)) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0)
       throw std::runtime_error("cannot create a pipe to ffmpeg: " +
@@ -81,7 +94,7 @@ class VideoPipe {
     // yuv420p needs even sizes: pad odd ones by a pixel rather than fail.
     if (width % 2 != 0 || height % 2 != 0)
       args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
-    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", file.string()});
+    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", tmp_.string()});
     std::vector<char*> argv;
     for (std::string& a : args)
       argv.push_back(a.data());
@@ -110,6 +123,8 @@ class VideoPipe {
       ::waitpid(pid_, &status, 0);
       restore_signals();
     }
+    std::error_code ec;
+    if (!done_) fs::remove(tmp_, ec);
   }
 
   void write(const Image& image) {
@@ -138,7 +153,15 @@ class VideoPipe {
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     restore_signals();
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      std::error_code ec;
+      fs::rename(tmp_, file_, ec);
+      if (ec)
+        throw std::runtime_error("cannot move the video into place as " + file_.string() + ": " +
+                                 ec.message());
+      done_ = true;
+      return;
+    }
     const std::string how =
         WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
                           : "signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : 0);
@@ -157,7 +180,8 @@ class VideoPipe {
     pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
   }
 
-  fs::path file_;
+  fs::path file_, tmp_;
+  bool done_{false};
   pid_t pid_{-1};
   int fd_{-1};
   sigset_t old_mask_{};

@@ -145,6 +145,11 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     const render::RenderResult r = render::render_run(in, ro, dir);
     outcome.renderer = r.renderer;
     outcome.frames = r.frames;
+    char split[160];
+    std::snprintf(split, sizeof split,
+                  "scene %.3f s, draw %.3f s, read-back %.3f s, PNG encode %.3f CPU-s", r.scene_seconds,
+                  r.canvas.draw, r.canvas.readback, r.encode_seconds);
+    outcome.render_split = split;
     wall["render"] = seconds_since(start);
   }
   std::vector<double> shown_frame_times;

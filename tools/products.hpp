@@ -45,6 +45,7 @@ struct ProductOutcome {
   std::vector<std::string> failures;  ///< one line per failed threshold
   std::string renderer;               ///< GL_RENDERER etc., empty without rendering
   long frames{0};                     ///< animation frames written
+  std::string render_split;           ///< "scene … s, draw … s, read-back … s, encode … CPU-s"
   std::map<std::string, double> wall; ///< seconds per stage (render, report)
   nlohmann::ordered_json metrics;     ///< the metrics.json document (null without a report)
 };

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -302,7 +303,9 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   RunOutcome outcome;
   std::ostringstream os;
   os << log_file.string() << ":";
-  if (products.render) os << " " << p.frames << " frames, path.png and plots";
+  if (products.render)
+    os << " " << p.frames << " frames, path.png and plots in "
+       << format_number(std::round(p.wall.at("render") * 1000) / 1000) << " s (" << p.render_split << ")";
   if (products.report) os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
   os << " -> " << out.string();
   if (const MetaValue* run = log.extra.find("run"); run && run->is_table()) {

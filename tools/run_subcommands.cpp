@@ -338,9 +338,11 @@ int batch_command(const BatchArgs& a) {
   return code;
 }
 
-void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool report) {
+void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool report,
+                         bool optional_pictures = true) {
   if (pictures) {
-    sub->add_flag("--no-render", a.no_render, "skip the pictures (frames, path.png, plots)");
+    if (optional_pictures)
+      sub->add_flag("--no-render", a.no_render, "skip the pictures (frames, path.png, plots)");
     sub->add_flag("--no-frames", a.no_frames, "skip the animation frames only");
     sub->add_option("--fps", a.fps, "animation frames per simulated second (overrides [render].fps)")
         ->type_name("N")
@@ -454,7 +456,7 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
                    "out/<log name>/)")
       ->type_name("DIR");
   rend->add_flag("--quiet", rd->quiet, "no progress or summary on stderr");
-  add_product_options(rend, rd->products, true, false);
+  add_product_options(rend, rd->products, true, false, false);
   rend->footer("Example:\n  skelarm render out/reach/run.sklog.npz --fps 60 --size 1280x960");
 
   auto rp = std::make_shared<LogArgs>();

@@ -199,6 +199,8 @@ TEST_CASE("render --video pipes the frames to ffmpeg, and says so when ffmpeg is
   const std::string mp4 = test::read_text(dir / "v.mp4");
   REQUIRE(mp4.size() > 1000);
   CHECK(mp4.substr(4, 4) == "ftyp");  // an ISO-BMFF (MP4) file
+  // ffmpeg wrote a hidden temporary file that was renamed into place.
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string()[0] != '.');
 }
 
 TEST_CASE("batch writes index.html and summary.json comparing the runs", "[cli][products][batch]") {
@@ -229,4 +231,23 @@ TEST_CASE("an MPC run gets the solve-time plot", "[cli][products]") {
   CHECK(fs::exists(dir / "m/plots/mpc_solve_time.png"));
   const auto m = read_json(dir / "m/metrics.json");
   CHECK(m["mpc"]["solves"].get<long>() > 0);
+}
+
+TEST_CASE("without an off-screen GL context run says so, suggests --no-render and writes nothing",
+          "[cli][products]") {
+  const fs::path dir = fresh_dir("products_nogl");
+  // No EGL vendor library, and an OpenGL version too old for framebuffer objects for OSMesa.
+  const std::vector<std::string> no_gl{"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json",
+                                       "MESA_GL_VERSION_OVERRIDE=2.1"};
+  const auto r = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "a"}, dir, no_gl);
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.err, Catch::Contains("no off-screen GL context") && Catch::Contains("egl:") &&
+                        Catch::Contains("osmesa:") && Catch::Contains("--no-render"));
+  CHECK(!fs::exists(dir / "a"));
+  CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 0);
+  // The same environment with --no-render runs and reports.
+  const auto ok = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "a", "--no-render", "--quiet"},
+                                    dir, no_gl);
+  CHECK(ok.exit_code == 0);
+  CHECK(fs::exists(dir / "a/report.html"));
 }
