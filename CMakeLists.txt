@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SKELARM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SKELARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(SKELARM_BUILD_NOMALLOC "Build the no-allocation test (the engine again, with EIGEN_RUNTIME_NO_MALLOC)" ON)
 option(SKELARM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SKELARM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 

@@ -27,19 +27,21 @@ skelarm_target_defaults(skelarm_tests)
 add_dependencies(skelarm_tests skelarm)
 catch_discover_tests(skelarm_tests)
 
-get_target_property(SKELARM_ENGINE_SOURCES_FOR_NOMALLOC skelarm_engine SOURCES)
-# The no-allocation test needs EIGEN_RUNTIME_NO_MALLOC in every translation unit it touches,
-# so it builds the engine sources again into its own executable.
-add_executable(skelarm_nomalloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_test.cpp
-                                      ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp
-                                      ${SKELARM_ENGINE_SOURCES_FOR_NOMALLOC})
-target_include_directories(skelarm_nomalloc_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(skelarm_nomalloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-# Eigen checks the no-malloc flag with eigen_assert: keep asserts live in every build type.
-target_compile_options(skelarm_nomalloc_tests PRIVATE -UNDEBUG)
-target_link_libraries(skelarm_nomalloc_tests PRIVATE Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
-skelarm_target_defaults(skelarm_nomalloc_tests)
-catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: ")
+if(SKELARM_BUILD_NOMALLOC)
+  get_target_property(SKELARM_ENGINE_SOURCES_FOR_NOMALLOC skelarm_engine SOURCES)
+  # The no-allocation test needs EIGEN_RUNTIME_NO_MALLOC in every translation unit it touches,
+  # so it builds the engine sources again into its own executable.
+  add_executable(skelarm_nomalloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_test.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp
+                                        ${SKELARM_ENGINE_SOURCES_FOR_NOMALLOC})
+  target_include_directories(skelarm_nomalloc_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(skelarm_nomalloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  # Eigen checks the no-malloc flag with eigen_assert: keep asserts live in every build type.
+  target_compile_options(skelarm_nomalloc_tests PRIVATE -UNDEBUG)
+  target_link_libraries(skelarm_nomalloc_tests PRIVATE Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
+  skelarm_target_defaults(skelarm_nomalloc_tests)
+  catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: ")
+endif()
 
 if(SKELARM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -247,7 +247,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   products.quiet = options.quiet;
   products.progress_label = options.progress_label;
   const ProductOutcome p =
-      staged_products(loaded, log, staging.path(), products, {{"simulate", wall}}, "run.sklog.npz");
+      staged_products(loaded, log, staging.path(), products,
+                      {{"load", options.load_seconds}, {"simulate", wall}}, "run.sklog.npz");
   staging.commit();
 
   std::ostringstream os;

@@ -64,6 +64,7 @@ struct RunOptions {
   std::filesystem::path out;   ///< the run's own folder
   bool quiet{false};           ///< no progress on stderr
   ProductOptions products;     ///< pictures and report
+  double load_seconds{0.0};    ///< time spent loading the scenario (s), for the report
   std::string progress_label;  ///< prefix of the progress line
 };
 

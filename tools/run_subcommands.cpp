@@ -1,6 +1,7 @@
 #include "run_subcommands.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <atomic>
 #include <filesystem>
@@ -122,11 +123,13 @@ int finish(const RunOutcome& r, bool quiet) {
 int run_command(const RunArgs& a) {
   const std::optional<fs::path> file =
       a.scenario.empty() ? std::nullopt : std::optional<fs::path>(a.scenario);
+  const auto start = std::chrono::steady_clock::now();
   const LoadedScenario loaded = load_for_run(file, overrides_of(a));
   RunOptions o;
   o.out = a.out.empty() ? fs::path("out") / loaded.scenario.name : fs::path(a.out);
   o.quiet = a.quiet;
   o.products = products_of(a.products);
+  o.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return finish(run_and_write(loaded, o), a.quiet);
 }
 
