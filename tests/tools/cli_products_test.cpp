@@ -255,3 +255,33 @@ TEST_CASE("without an off-screen GL context run says so, suggests --no-render an
   CHECK(ok.exit_code == 0);
   CHECK(fs::exists(dir / "a/report.html"));
 }
+
+TEST_CASE("a diverging run is reported as diverged: exit 1, pictures, metrics, junit, report",
+          "[cli][products]") {
+  const fs::path dir = fresh_dir("products_diverged");
+  // reach.toml with an absurd gain, a coarse step and no joint stops: the torque overflows.
+  std::string text = test::read_text(scenario_path("reach.toml"));
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  replace("kp = 200.0", "kp = 1e200");
+  replace("dt = 0.002", "dt = 0.05");
+  replace("enforce_limits = true", "enforce_limits = false");
+  std::ofstream(dir / "div.toml") << text;
+  const auto r = test::run_skelarm({"run", (dir / "div.toml").string(), "--out", "div", "--fps", "10"}, dir);
+  INFO(r.err);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("DIVERGED: non-finite torque"));
+  const auto m = read_json(dir / "div/metrics.json");
+  CHECK(m["run"]["diverged"] == true);
+  CHECK(m["passed"] == false);
+  CHECK(m["torque"]["peak_abs"].is_null());
+  CHECK(m["unavailable"].contains("torque.peak_abs"));
+  const std::string junit = test::read_text(dir / "div/junit.xml");
+  CHECK_THAT(junit, Catch::Contains("run completes") && Catch::Contains("non-finite torque"));
+  CHECK(fs::exists(dir / "div/plots/torque.png"));
+  CHECK(fs::exists(dir / "div/frames/frame_00000.png"));
+  CHECK_THAT(test::read_text(dir / "div/report.html"), Catch::Contains("diverged"));
+}
