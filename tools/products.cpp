@@ -85,11 +85,7 @@ void check_thresholds_syntax(const std::vector<std::string>& thresholds) {
 
 RunFacts run_facts(const LoadedScenario& loaded, const StateLog& log) {
   const Scenario& s = loaded.scenario;
-  std::optional<StateLog> recording;
-  if (s.task.type == TaskType::trajectory_tracking ||
-      s.task.type == TaskType::joint_trajectory_tracking)
-    recording = io::read_state_log(io::resolve_task_file(s, loaded.directory));
-  BuiltRun built = build_run(s, recording ? &*recording : nullptr);
+  const BuiltRun built = build_loaded(loaded);
 
   RunFacts f{log.arm ? *log.arm : built.plant, built.task, {}, active_target(s), {}, {}, built.ik_health};
   if (s.task.type == TaskType::multi_target_reaching)

@@ -156,14 +156,18 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file) 
   return l;
 }
 
-StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
-                                RunStatus* status, std::string* reason) {
+BuiltRun build_loaded(const LoadedScenario& loaded) {
   const Scenario& s = loaded.scenario;
   std::optional<StateLog> recording;
   if (s.task.type == TaskType::trajectory_tracking ||
       s.task.type == TaskType::joint_trajectory_tracking)
     recording = io::read_state_log(io::resolve_task_file(s, loaded.directory));
-  BuiltRun built = build_run(s, recording ? &*recording : nullptr);
+  return build_run(s, recording ? &*recording : nullptr);
+}
+
+StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
+                                RunStatus* status, std::string* reason) {
+  BuiltRun built = build_loaded(loaded);
   for (const std::string& w : built.warnings) std::cerr << "skelarm: warning: " << w << '\n';
 
   const bool show = !options.quiet && stderr_is_terminal();

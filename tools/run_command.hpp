@@ -86,6 +86,10 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
 RunOutcome products_for_log(const std::filesystem::path& log_file, const std::filesystem::path& out,
                             const ProductOptions& products);
 
+/// build_run of a loaded scenario, reading the recording a tracking task names (relative to the
+/// scenario's folder).
+BuiltRun build_loaded(const LoadedScenario& loaded);
+
 /// The log of one simulated scenario with its metadata ([extra.source_config], [extra.run],
 /// [extra.provenance]) filled in.
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,

@@ -63,6 +63,19 @@ inline std::filesystem::path write_scratch_file(const std::string& name, const s
   return path;
 }
 
+/// An empty folder scratch_dir()/name (emptied when it exists).
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path d = scratch_dir() / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// The path of scenarios/NAME in the source tree.
+inline std::string scenario_path(const std::string& name) {
+  return (std::filesystem::path(SKELARM_SOURCE_DIR) / "scenarios" / name).string();
+}
+
 /// Runs SKELARM_BINARY with `args` (no shell interpretation of them), in folder `cwd` when given,
 /// with the environment assignments `env` ("NAME=value", shell-quoted here) added.
 inline RunResult run_skelarm(const std::vector<std::string>& args,

@@ -12,16 +12,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = test::scratch_dir() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string scenario_path(const std::string& name) {
-  return (fs::path(SKELARM_SOURCE_DIR) / "scenarios" / name).string();
-}
+using test::fresh_dir;
+using test::scenario_path;
 
 // Channels and time equal (bit for bit), metadata aside.
 void require_same_channels(const StateLog& a, const StateLog& b) {
