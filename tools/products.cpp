@@ -83,7 +83,20 @@ void check_thresholds_syntax(const std::vector<std::string>& thresholds) {
   (void)parse_cli_thresholds(thresholds);
 }
 
+// The facts of a log without a scenario: its arm, and FK of its q_ref channel as the endpoint
+// reference when it has one.
+RunFacts log_only_facts(const StateLog& log) {
+  RunFacts f{*log.arm, nullptr, {}, std::nullopt, {}, {}, {}};
+  if (const int c = log.find("q_ref"); c >= 0 && log.info(c).width == f.arm.dof()) {
+    f.reference.reserve(log.frames());
+    for (std::size_t k = 0; k < log.frames(); ++k)
+      f.reference.push_back(endpoint_position(f.arm, log.at(c, k)));
+  }
+  return f;
+}
+
 RunFacts run_facts(const LoadedScenario& loaded, const StateLog& log) {
+  if (loaded.log_only) return log_only_facts(log);
   const Scenario& s = loaded.scenario;
   const BuiltRun built = build_loaded(loaded);
 
@@ -128,7 +141,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     in.reference = facts.reference;
     for (const TargetSpec& t : facts.targets) in.targets.push_back(target_mark(t));
     in.scenario_name = s.name;
-    in.controller = to_string(s.controller.type);
+    in.controller = loaded.log_only ? log.producer : to_string(s.controller.type);
     in.tau_max = facts.tau_max;
     render::RenderOptions ro = render_options(s, options);
     const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
@@ -154,17 +167,22 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
 
   if (options.report) {
     const auto start = std::chrono::steady_clock::now();
-    const std::string toml = io::save_scenario(portable_scenario(loaded));
+    const std::string toml = loaded.log_only ? std::string() : io::save_scenario(portable_scenario(loaded));
     report::MetricsInput in{log, facts.arm};
     in.task = facts.task.get();
     if (facts.target) in.target = report::ReachTarget{facts.target->pos, facts.target->tolerance};
     in.tau_max = facts.tau_max;
     if (facts.task && s.task.conversion == Conversion::ik) in.ik = facts.ik;
     run_status(log, in);
-    in.controller = to_string(s.controller.type);
-    in.task_name = to_string(s.task.type);
-    in.duration = s.task.duration;
-    in.dt = s.simulator.dt;
+    if (loaded.log_only) {
+      in.controller = log.producer;
+      in.task_name = "none (the log carries no scenario)";
+    } else {
+      in.controller = to_string(s.controller.type);
+      in.task_name = to_string(s.task.type);
+      in.duration = s.task.duration;
+      in.dt = s.simulator.dt;
+    }
     report::ReportContext& c = in.context;
     c.scenario = s.name;
     c.scenario_toml = toml;

@@ -136,14 +136,21 @@ LoadedScenario load_for_run(const std::optional<fs::path>& file,
   return l;
 }
 
-LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file) {
+LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file, bool allow_log_only) {
   const MetaValue* config = log.extra.find("source_config");
-  if (!config || !config->is_table() || config->table().empty())
-    throw UsageError(log_file.string() + ": the log has no [extra.source_config] scenario");
+  const bool has_config = config && config->is_table() && !config->table().empty();
   LoadedScenario l;
-  l.source = log_file.string() + " [extra.source_config]";
   l.directory = log_file.parent_path();
-  l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
+  if (has_config) {
+    l.source = log_file.string() + " [extra.source_config]";
+    l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
+  } else if (allow_log_only && log.arm) {
+    l.source = log_file.string();
+    l.log_only = true;
+  } else {
+    throw UsageError(log_file.string() + ": the log has no [extra.source_config] scenario" +
+                     (allow_log_only ? " and no [skeleton] arm" : ""));
+  }
   // The name: the folder of a run.sklog.npz, else the log file's stem.
   std::string stem = log_file.filename().string();
   for (const char* ext : {".sklog.npz", ".npz"})
@@ -296,7 +303,11 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
                             const ProductOptions& products) {
   const auto start = std::chrono::steady_clock::now();
   const StateLog log = io::read_state_log(log_file);
-  const LoadedScenario loaded = scenario_from_log(log, log_file);
+  const LoadedScenario loaded = scenario_from_log(log, log_file, true);
+  if (loaded.log_only && !products.quiet)
+    std::cerr << "skelarm: " << log_file.string()
+              << ": no embedded scenario: drawing and measuring the logged arm and channels only "
+                 "(no task reference, target or thresholds)\n";
   const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StagingFolder staging(out);
   ProductOptions options = products;

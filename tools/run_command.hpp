@@ -30,6 +30,9 @@ struct LoadedScenario {
   Scenario scenario;
   std::filesystem::path directory;  ///< folder relative task files are resolved against
   std::string source;               ///< file name for messages
+  /// The log carries no scenario ([extra.source_config]): only its arm and channels are known
+  /// (render and report a bare recording); `scenario` then holds the defaults and the name.
+  bool log_only{false};
 };
 
 /// The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative
@@ -41,7 +44,10 @@ LoadedScenario load_for_run(const std::optional<std::filesystem::path>& file,
                             const io::ScenarioOverrides& overrides);
 
 /// The scenario embedded in a log ([extra.source_config]); throws UsageError when there is none.
-LoadedScenario scenario_from_log(const StateLog& log, const std::filesystem::path& log_file);
+/// With `allow_log_only`, a log without one but with its arm ([skeleton]) gives a log_only
+/// LoadedScenario instead.
+LoadedScenario scenario_from_log(const StateLog& log, const std::filesystem::path& log_file,
+                                 bool allow_log_only = false);
 
 /// Command-line choices about the products.
 struct ProductOptions {

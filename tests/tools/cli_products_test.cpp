@@ -277,3 +277,31 @@ TEST_CASE("a diverging run is reported as diverged: exit 1, pictures, metrics, j
   CHECK(fs::exists(dir / "div/frames/frame_00000.png"));
   CHECK_THAT(test::read_text(dir / "div/report.html"), Catch::Contains("diverged"));
 }
+
+TEST_CASE("a log without an embedded scenario is drawn and measured from its arm and channels",
+          "[cli][products]") {
+  const fs::path demo = test::reference_path("demo_recording.sklog.npz");
+  if (!fs::exists(demo)) {
+    WARN("reference recording absent: skipped");
+    return;
+  }
+  const fs::path dir = fresh_dir("products_log_only");
+  const auto rend = test::run_skelarm({"render", demo.string(), "--out", "demo", "--fps", "10"}, dir);
+  INFO(rend.err);
+  REQUIRE(rend.exit_code == 0);
+  CHECK_THAT(rend.err, Catch::Contains("no embedded scenario"));
+  CHECK(count_files(dir / "demo/frames", ".png") == 21);
+  CHECK(fs::exists(dir / "demo/path.png"));
+  const auto rep = test::run_skelarm({"report", demo.string(), "--out", "demo", "--quiet"}, dir);
+  INFO(rep.err);
+  REQUIRE(rep.exit_code == 0);
+  const auto m = read_json(dir / "demo/metrics.json");
+  CHECK(m["run"]["controller"] == "trajectory_recorder");  // the log's producer
+  CHECK(m["joint_error"]["rms_norm"].is_null());
+  CHECK_THAT(m["unavailable"]["joint_error.rms_norm"].get<std::string>(), Catch::Contains("q_ref"));
+  CHECK(m["endpoint"]["final"].size() == 2);
+  // rerun still needs the scenario.
+  const auto rerun = test::run_skelarm({"rerun", demo.string(), "--out", "again"}, dir);
+  CHECK(rerun.exit_code == 2);
+  CHECK_THAT(rerun.err, Catch::Contains("no [extra.source_config] scenario"));
+}
