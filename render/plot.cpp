@@ -158,7 +158,8 @@ PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
   // The margins depend on the tick labels, which depend on the box size (and, with equal
   // aspect, on the ranges the box implies): a few passes settle it.
   double box_w = W * 0.8, box_h = H * 0.8;
-  for (int pass = 0; pass < 3; ++pass) {
+  // Equal aspect: the data ranges grow to the box's shape, one scale on both axes.
+  const auto fit_ranges_and_ticks = [&] {
     if (spec.equal_aspect) {
       const double scale = std::min(box_w / (x1 - x0), box_h / (y1 - y0));
       const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
@@ -169,6 +170,9 @@ PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
     }
     L.y_ticks = nice_ticks(L.y_min, L.y_max, clamp_ticks(box_h, kYTickPx));
     L.x_ticks = nice_ticks(L.x_min, L.x_max, clamp_ticks(box_w, kXTickPx));
+  };
+  for (int pass = 0; pass < 3; ++pass) {
+    fit_ranges_and_ticks();
     double top = kOuterPad + 4.0;
     if (!spec.title.empty()) top += text_height(metrics, ft) + 6.0;
     if (L.y_ticks.exponent != 0) top += text_height(metrics, f) + 2.0;
@@ -184,19 +188,9 @@ PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
     box_w = std::max(1.0, L.box_max.x - L.box_min.x);
     box_h = std::max(1.0, L.box_max.y - L.box_min.y);
   }
-  if (spec.equal_aspect) {
-    // Final ranges for the final box.
-    const double scale = std::min(box_w / (x1 - x0), box_h / (y1 - y0));
-    const double cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-    L.x_min = cx - box_w / scale / 2;
-    L.x_max = cx + box_w / scale / 2;
-    L.y_min = cy - box_h / scale / 2;
-    L.y_max = cy + box_h / scale / 2;
-    // Tick labels of the final ranges are at most a digit wider than those the margins were
-    // measured with; the outer padding absorbs that.
-    L.y_ticks = nice_ticks(L.y_min, L.y_max, clamp_ticks(box_h, kYTickPx));
-    L.x_ticks = nice_ticks(L.x_min, L.x_max, clamp_ticks(box_w, kXTickPx));
-  }
+  // Final ranges for the final box. Tick labels of the final ranges are at most a digit wider
+  // than those the margins were measured with; the outer padding absorbs that.
+  if (spec.equal_aspect) fit_ranges_and_ticks();
   return L;
 }
 

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "render/scene_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -65,13 +67,7 @@ Eigen::VectorXd q2(double a, double b) {
   return Eigen::Vector2d(a, b);
 }
 
-template <class T>
-std::vector<const T*> items_of(const Scene& s) {
-  std::vector<const T*> out;
-  for (const Item& i : s.items)
-    if (const T* p = std::get_if<T>(&i)) out.push_back(p);
-  return out;
-}
+using skelarm::render::test::items_of;
 
 RenderInput input_for(const StateLog& log) {
   // RenderInput holds an ArmModel, which has no default constructor: aggregate initialisation

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "render/scene_support.hpp"
 #include <cmath>
 #include <random>
 #include <string>
@@ -22,13 +24,7 @@ namespace {
 constexpr double kPixelTol = 1e-9;
 constexpr std::uint64_t kSeed = 20240605;
 
-template <class T>
-std::vector<const T*> items_of(const Scene& s) {
-  std::vector<const T*> out;
-  for (const Item& i : s.items)
-    if (const T* p = std::get_if<T>(&i)) out.push_back(p);
-  return out;
-}
+using skelarm::render::test::items_of;
 
 }  // namespace
 
