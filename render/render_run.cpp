@@ -235,7 +235,7 @@ RenderResult render_run(const RenderInput& input, const RenderOptions& options,
   scene_s += seconds(t0, Clock::now());
 
   Canvas canvas(options.backend, options.width, options.height);
-  fs::create_directories(out / "plots");
+  if (!plots.empty()) fs::create_directories(out / "plots");  // a bare recording may have none
   if (options.frames) fs::create_directories(out / "frames");
   remove_stale(out, options.frames, plots);
   const TextMetrics& metrics = canvas.text_metrics();
