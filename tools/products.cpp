@@ -132,6 +132,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
   ProductOutcome outcome;
   const Scenario& s = loaded.scenario;
   const RunFacts facts = run_facts(loaded, log);
+  const render::RenderOptions settings = render_options(s, options);
 
   if (options.render) {
     const auto start = std::chrono::steady_clock::now();
@@ -143,7 +144,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     in.scenario_name = s.name;
     in.controller = loaded.log_only ? log.producer : to_string(s.controller.type);
     in.tau_max = facts.tau_max;
-    render::RenderOptions ro = render_options(s, options);
+    render::RenderOptions ro = settings;
     const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
     if (show)
       ro.progress = [&](long k, long total) {
@@ -162,8 +163,8 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     wall["render"] = seconds_since(start);
   }
   std::vector<double> shown_frame_times;
-  if (options.render && render_options(s, options).frames)
-    shown_frame_times = render::frame_times(log.time(), render_options(s, options).fps);
+  if (options.render && settings.frames)
+    shown_frame_times = render::frame_times(log.time(), settings.fps);
 
   if (options.report) {
     const auto start = std::chrono::steady_clock::now();
