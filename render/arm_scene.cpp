@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "engine/text.hpp"
+#include "engine/base/text.hpp"
 #include "render/palette.hpp"
 
 namespace skelarm::render {

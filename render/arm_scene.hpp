@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/kinematics.hpp"
+#include "engine/model/kinematics.hpp"
 #include "render/plot.hpp"
 #include "render/render_run.hpp"
 #include "render/scene.hpp"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/arm_model.hpp"
-#include "engine/state_log.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/sim/state_log.hpp"
 #include "render/canvas.hpp"
 #include "render/png.hpp"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/kinematics.hpp"
+#include "engine/model/kinematics.hpp"
 #include "render/palette.hpp"
 
 namespace skelarm::render {

@@ -5,6 +5,7 @@ find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 of the scenario (EVP API)
 file(GLOB SKELARM_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(skelarm_report STATIC ${SKELARM_REPORT_SOURCES})
 add_library(skelarm::report ALIAS skelarm_report)
-target_link_libraries(skelarm_report PUBLIC skelarm::engine nlohmann_json::nlohmann_json
+skelarm_include_root(skelarm_report . report)
+target_link_libraries(skelarm_report PUBLIC skelarm::engine skelarm::io nlohmann_json::nlohmann_json
                                      PRIVATE OpenSSL::Crypto)
 skelarm_target_defaults(skelarm_report)

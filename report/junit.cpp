@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/text.hpp"
+#include "engine/base/text.hpp"
 
 namespace skelarm::report {
 

@@ -6,9 +6,9 @@
 #include <ctime>
 #include <stdexcept>
 
-#include "engine/kinematics.hpp"
-#include "engine/metric_paths.hpp"
-#include "engine/text.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/io/metric_paths.hpp"
+#include "engine/base/text.hpp"
 #include "report/sha256.hpp"
 
 namespace skelarm::report {

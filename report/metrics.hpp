@@ -22,12 +22,12 @@
 #include <variant>
 #include <vector>
 
-#include "engine/arm_model.hpp"
-#include "engine/conversion.hpp"
-#include "engine/reference.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulate.hpp"
-#include "engine/state_log.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/plan/conversion.hpp"
+#include "engine/plan/reference.hpp"
+#include "engine/io/scenario.hpp"
+#include "engine/sim/simulate.hpp"
+#include "engine/sim/state_log.hpp"
 
 namespace skelarm::report {
 

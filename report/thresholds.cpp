@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/metric_paths.hpp"
-#include "engine/text.hpp"
+#include "engine/io/metric_paths.hpp"
+#include "engine/base/text.hpp"
 
 namespace skelarm::report {
 

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 #include "report/metrics.hpp"
 
 namespace skelarm::report {

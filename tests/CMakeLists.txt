@@ -1,48 +1,71 @@
+# One Catch2 executable per library, each linking only that library (and what it depends on).
 find_package(Catch2 2 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 include(Catch)
 
-# Fixtures of the Python reference implementation live beside the repository.
+# Fixtures of the Python reference implementation live beside the repository. A test whose
+# fixture is missing prints "SKIPPED:" and ctest counts it as skipped; CI (CI=true) makes a
+# missing fixture folder a failure instead.
 set(SKELARM_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/../shared/reference" CACHE PATH
     "Folder with the reference implementation's figures")
 
-# SKELARM_TEST_GLOB narrows the suite to some files while developing (e.g. "ik*").
+# SKELARM_TEST_GLOB narrows the suites to some files while developing (e.g. "ik*").
 set(SKELARM_TEST_GLOB "*" CACHE STRING "File-name pattern of the test sources to build")
-file(GLOB SKELARM_TEST_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/engine/${SKELARM_TEST_GLOB}.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/io/${SKELARM_TEST_GLOB}.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/render/${SKELARM_TEST_GLOB}.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/report/${SKELARM_TEST_GLOB}.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/tools/${SKELARM_TEST_GLOB}.cpp)
-add_executable(skelarm_tests ${SKELARM_TEST_SOURCES})
-target_link_libraries(skelarm_tests PRIVATE skelarm::engine skelarm::io skelarm::render skelarm::report Catch2::Catch2
-                                            nlohmann_json::nlohmann_json)
-target_compile_definitions(skelarm_tests PRIVATE
-  SKELARM_REFERENCE_DIR="${SKELARM_REFERENCE_DIR}"
-  SKELARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SKELARM_BINARY="$<TARGET_FILE:skelarm>")
-target_include_directories(skelarm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-skelarm_target_defaults(skelarm_tests)
-add_dependencies(skelarm_tests skelarm)
-catch_discover_tests(skelarm_tests)
+
+add_library(skelarm_test_main OBJECT test_main.cpp)
+target_link_libraries(skelarm_test_main PUBLIC Catch2::Catch2)
+skelarm_target_defaults(skelarm_test_main)
+
+# skelarm_test_suite(NAME FOLDERS folder… LIBS target…): tests/<folder>/*.cpp as one executable.
+function(skelarm_test_suite name)
+  cmake_parse_arguments(SUITE "" "" "FOLDERS;LIBS" ${ARGN})
+  set(sources "")
+  foreach(folder ${SUITE_FOLDERS})
+    file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${SKELARM_TEST_GLOB}.cpp)
+    list(APPEND sources ${folder_sources})
+  endforeach()
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(skelarm_${name}_tests ${sources})
+  target_link_libraries(skelarm_${name}_tests PRIVATE skelarm_test_main ${SUITE_LIBS} Catch2::Catch2)
+  target_compile_definitions(skelarm_${name}_tests PRIVATE
+    SKELARM_REFERENCE_DIR="${SKELARM_REFERENCE_DIR}"
+    SKELARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(skelarm_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  skelarm_target_defaults(skelarm_${name}_tests)
+  catch_discover_tests(skelarm_${name}_tests TEST_PREFIX "${name}: "
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endfunction()
+
+skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim LIBS skelarm::engine)
+if(NOT SKELARM_ENGINE_ONLY)
+  find_package(nlohmann_json 3 REQUIRED)
+  skelarm_test_suite(io FOLDERS engine/io LIBS skelarm::io nlohmann_json::nlohmann_json)
+  skelarm_test_suite(render FOLDERS render LIBS skelarm::render skelarm::io nlohmann_json::nlohmann_json)
+  skelarm_test_suite(report FOLDERS report LIBS skelarm::report skelarm::io skelarm::render nlohmann_json::nlohmann_json)
+  skelarm_test_suite(cli FOLDERS tools LIBS skelarm::io nlohmann_json::nlohmann_json)
+  if(TARGET skelarm_cli_tests)
+    target_compile_definitions(skelarm_cli_tests PRIVATE SKELARM_BINARY="$<TARGET_FILE:skelarm>")
+    add_dependencies(skelarm_cli_tests skelarm)
+  endif()
+endif()
 
 if(SKELARM_BUILD_NOMALLOC)
-  get_target_property(SKELARM_ENGINE_SOURCES_FOR_NOMALLOC skelarm_engine SOURCES)
   # The no-allocation test needs EIGEN_RUNTIME_NO_MALLOC in every translation unit it touches,
   # so it builds the engine sources again into its own executable.
   add_executable(skelarm_nomalloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_test.cpp
-                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp
-                                        ${SKELARM_ENGINE_SOURCES_FOR_NOMALLOC})
-  target_include_directories(skelarm_nomalloc_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+                                        ${SKELARM_ENGINE_SOURCES})
+  get_target_property(SKELARM_ENGINE_INCLUDE_ROOT skelarm_engine INCLUDE_DIRECTORIES)
+  target_include_directories(skelarm_nomalloc_tests PRIVATE ${SKELARM_ENGINE_INCLUDE_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(skelarm_nomalloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   # Eigen checks the no-malloc flag with eigen_assert: keep asserts live in every build type.
   target_compile_options(skelarm_nomalloc_tests PRIVATE -UNDEBUG)
-  target_link_libraries(skelarm_nomalloc_tests PRIVATE Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
+  target_link_libraries(skelarm_nomalloc_tests PRIVATE skelarm_test_main Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
   skelarm_target_defaults(skelarm_nomalloc_tests)
-  catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: ")
+  catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: "
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()
 
-if(SKELARM_BUILD_BENCH)
+if(SKELARM_BUILD_BENCH AND NOT SKELARM_ENGINE_ONLY)
   add_subdirectory(bench)
 endif()

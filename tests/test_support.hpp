@@ -12,7 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include "engine/arm_model.hpp"
+#include "engine/model/arm_model.hpp"
+#include "support/skip.hpp"
 
 namespace skelarm::test {
 
@@ -26,7 +27,7 @@ inline std::optional<nlohmann::json> load_reference_json(const std::string& name
   const auto path = reference_path(name);
   std::ifstream in(path);
   if (!in) {
-    WARN("reference fixture " << path.string() << " not found: conformance test skipped");
+    SKELARM_SKIP("reference fixture " << path.string() << " not found: conformance test skipped");
     return std::nullopt;
   }
   return nlohmann::json::parse(in);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "engine/dynamics.hpp"
-#include "engine/kinematics.hpp"
+#include "engine/model/dynamics.hpp"
+#include "engine/model/kinematics.hpp"
 
 namespace skelarm::cli {
 namespace {

@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "engine/arm_model.hpp"
-#include "engine/ik.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/ik.hpp"
 
 namespace skelarm::cli {
 

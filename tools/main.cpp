@@ -12,8 +12,8 @@
 
 #include "cli_values.hpp"
 #include "commands.hpp"
-#include "engine/arm_model.hpp"
-#include "engine/ik.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/ik.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/statelog_file.hpp"

@@ -5,11 +5,11 @@
 #include <iostream>
 #include <unistd.h>
 
-#include "engine/controllers.hpp"
+#include "engine/control/controllers.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/io/atomic_file.hpp"
-#include "engine/kinematics.hpp"
+#include "engine/model/kinematics.hpp"
 #include "cli_values.hpp"
 #include "report/html.hpp"
 #include "report/junit.hpp"

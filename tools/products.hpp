@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/conversion.hpp"
-#include "engine/reference.hpp"
-#include "engine/scenario.hpp"
-#include "engine/state_log.hpp"
+#include "engine/plan/conversion.hpp"
+#include "engine/plan/reference.hpp"
+#include "engine/io/scenario.hpp"
+#include "engine/sim/state_log.hpp"
 #include "render/render_run.hpp"
 #include "run_command.hpp"
 

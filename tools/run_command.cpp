@@ -18,8 +18,8 @@
 #include "cli_values.hpp"
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/text.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/base/text.hpp"
 #include "products.hpp"
 
 namespace skelarm::cli {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "engine/io/scenario_file.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulate.hpp"
-#include "engine/state_log.hpp"
+#include "engine/io/scenario.hpp"
+#include "engine/sim/simulate.hpp"
+#include "engine/sim/state_log.hpp"
 #include "render/canvas.hpp"
 
 namespace skelarm::cli {

@@ -2,6 +2,8 @@
 file(GLOB SKELARM_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(skelarm_io STATIC ${SKELARM_IO_SOURCES})
 add_library(skelarm::io ALIAS skelarm_io)
+find_package(tomlplusplus REQUIRED)
+skelarm_include_root(skelarm_io engine io)
 target_link_libraries(skelarm_io PUBLIC skelarm::engine PRIVATE tomlplusplus::tomlplusplus)
 skelarm_target_defaults(skelarm_io)
 # .sklog.npz archives (statelog_file.cpp) are read and written with libzip. Found through

@@ -5,7 +5,7 @@
 #include <ostream>
 #include <string>
 
-#include "engine/text.hpp"
+#include "engine/base/text.hpp"
 
 namespace skelarm::io {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <iosfwd>
 
-#include "engine/state_log.hpp"
+#include "engine/sim/state_log.hpp"
 
 namespace skelarm::io {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "engine/meta.hpp"
+#include "engine/sim/meta.hpp"
 
 namespace skelarm::io {
 

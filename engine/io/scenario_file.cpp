@@ -1,6 +1,6 @@
 #include "engine/io/scenario_file.hpp"
 
-#include "engine/text.hpp"
+#include "engine/base/text.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -13,7 +13,7 @@
 
 #include "engine/io/detail/robot_reader.hpp"
 #include "engine/io/detail/table_reader.hpp"
-#include "engine/metric_paths.hpp"
+#include "engine/io/metric_paths.hpp"
 
 namespace skelarm::io {
 namespace {

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "engine/io/input_error.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 
 namespace skelarm::io {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "engine/io/npy.hpp"
-#include "engine/meta.hpp"
-#include "engine/state_log.hpp"
+#include "engine/sim/meta.hpp"
+#include "engine/sim/state_log.hpp"
 
 namespace skelarm::io {
 

@@ -3,9 +3,9 @@
 
 #include <numbers>
 
-#include "engine/conversion.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/trajectory.hpp"
+#include "engine/plan/conversion.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/plan/trajectory.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/arm_model.hpp"
-#include "engine/dynamics.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/dynamics.hpp"
 
 namespace {
 

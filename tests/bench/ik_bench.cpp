@@ -4,8 +4,8 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/ik.hpp"
-#include "engine/kinematics.hpp"
+#include "engine/model/ik.hpp"
+#include "engine/model/kinematics.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "engine/io/scenario_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 #include "report/junit.hpp"
 #include "report/metrics.hpp"
 #include "report/metrics_json.hpp"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "engine/io/scenario_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 #include "render/arm_scene.hpp"
 #include "render/plot.hpp"
 #include "render/run_plots.hpp"

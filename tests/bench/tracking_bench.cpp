@@ -6,11 +6,11 @@
 #include <memory>
 #include <vector>
 
-#include "engine/controllers.hpp"
-#include "engine/conversion.hpp"
-#include "engine/mpc.hpp"
-#include "engine/simulate.hpp"
-#include "engine/trajectory.hpp"
+#include "engine/control/controllers.hpp"
+#include "engine/plan/conversion.hpp"
+#include "engine/control/mpc.hpp"
+#include "engine/sim/simulate.hpp"
+#include "engine/plan/trajectory.hpp"
 
 using namespace skelarm;
 

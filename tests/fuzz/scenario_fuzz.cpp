@@ -38,7 +38,7 @@
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/scenario_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 
 namespace {
 

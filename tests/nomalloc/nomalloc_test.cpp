@@ -19,10 +19,10 @@
 #include <cstdlib>
 #include <vector>
 
-#include "engine/arm_model.hpp"
-#include "engine/dynamics.hpp"
-#include "engine/integrators.hpp"
-#include "engine/kinematics.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/dynamics.hpp"
+#include "engine/sim/integrators.hpp"
+#include "engine/model/kinematics.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "the no-allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"

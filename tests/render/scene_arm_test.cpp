@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "render/scene_support.hpp"
+#include "scene_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/kinematics.hpp"
-#include "engine/state_log.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/sim/state_log.hpp"
 #include "render/arm_scene.hpp"
 #include "render/palette.hpp"
 #include "render/run_plots.hpp"

@@ -15,8 +15,8 @@
 
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/scenario.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/io/scenario.hpp"
 #include "render/arm_scene.hpp"
 #include "render/canvas.hpp"
 #include "render/palette.hpp"
@@ -24,6 +24,7 @@
 #include "render/render_run.hpp"
 #include "render/run_plots.hpp"
 #include "test_support.hpp"
+#include "support/skip.hpp"
 
 using namespace skelarm;
 using namespace skelarm::render;
@@ -98,7 +99,7 @@ struct ReachFixture {
 
 bool have_reference_log() {
   if (fs::exists(test::reference_path("reach_computed_torque.sklog.npz"))) return true;
-  WARN("reference log not found: render_run integration test skipped");
+  SKELARM_SKIP("reference log not found: render_run integration test skipped");
   return false;
 }
 
@@ -270,7 +271,7 @@ TEST_CASE("render_run --video pipes frames to ffmpeg or says it is missing", "[r
   }
   SECTION("ffmpeg present") {
     if (!fs::exists("/usr/bin/ffmpeg")) {
-      WARN("ffmpeg not installed: video test skipped");
+      SKELARM_SKIP("ffmpeg not installed: video test skipped");
       return;
     }
     const RenderResult r = render_run(fx.input, opt, dir.path);

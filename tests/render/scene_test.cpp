@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "render/scene_support.hpp"
+#include "scene_support.hpp"
 #include <cmath>
 #include <random>
 #include <string>

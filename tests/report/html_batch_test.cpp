@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "report/html_fixture.hpp"
+#include "html_fixture.hpp"
 
 using skelarm::report::batch_columns;
 using skelarm::report::batch_index_html;

@@ -17,8 +17,9 @@
 #include "render/png.hpp"
 #include "report/batch.hpp"
 #include "report/html.hpp"
-#include "report/html_fixture.hpp"
+#include "html_fixture.hpp"
 #include "report/html_text.hpp"
+#include "support/skip.hpp"
 
 namespace fs = std::filesystem;
 using skelarm::test::html::Json;
@@ -142,7 +143,7 @@ void check_not_blank(const skelarm::render::Image& shot) {
 
 bool have_chromium() {
   if (fs::exists(kChromium)) return true;
-  WARN(kChromium << " not found: headless browser test skipped");
+  SKELARM_SKIP(kChromium << " not found: headless browser test skipped");
   return false;
 }
 

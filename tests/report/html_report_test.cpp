@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "report/html_fixture.hpp"
+#include "html_fixture.hpp"
 
 namespace fs = std::filesystem;
 using skelarm::report::pick_frames;

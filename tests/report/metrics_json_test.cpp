@@ -7,9 +7,9 @@
 #include <filesystem>
 
 #include "engine/io/scenario_file.hpp"
-#include "engine/metric_paths.hpp"
-#include "engine/scenario.hpp"
-#include "engine/text.hpp"
+#include "engine/io/metric_paths.hpp"
+#include "engine/io/scenario.hpp"
+#include "engine/base/text.hpp"
 #include "report/junit.hpp"
 #include "report/sha256.hpp"
 #include "test_support.hpp"

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include "support/skip.hpp"
 
 using namespace skelarm;
 
@@ -35,7 +36,7 @@ json.dump(out, open(sys.argv[2], "w"))
 /// The parsed document, or nullopt (with a WARN) when Python is not installed.
 std::optional<nlohmann::json> parse_with_python(const std::string& xml, const std::string& tag) {
   if (!std::filesystem::exists(kPython)) {
-    WARN(kPython << " not found: XML well-formedness check skipped");
+    SKELARM_SKIP(kPython << " not found: XML well-formedness check skipped");
     return std::nullopt;
   }
   const auto dir = std::filesystem::temp_directory_path() /

@@ -7,9 +7,10 @@
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 #include "report/metrics.hpp"
 #include "test_support.hpp"
+#include "support/skip.hpp"
 
 using namespace skelarm;
 using Catch::Matchers::WithinRel;
@@ -83,7 +84,7 @@ TEST_CASE("the project's reach.toml describes the reference run plus report sett
           "[metrics]") {
   const auto ref_file = test::reference_path("examples/reach.toml");
   if (!std::filesystem::exists(ref_file)) {
-    WARN("reference fixture " << ref_file.string() << " not found: conformance test skipped");
+    SKELARM_SKIP("reference fixture " << ref_file.string() << " not found: conformance test skipped");
     return;
   }
   const Scenario reference = io::load_scenario(ref_file);

@@ -8,9 +8,9 @@
 #include <limits>
 #include <vector>
 
-#include "engine/metric_paths.hpp"
-#include "engine/text.hpp"
-#include "engine/trajectory.hpp"
+#include "engine/io/metric_paths.hpp"
+#include "engine/base/text.hpp"
+#include "engine/plan/trajectory.hpp"
 #include "report/metrics_json.hpp"
 #include "test_support.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/metric_paths.hpp"
+#include "engine/io/metric_paths.hpp"
 
 using namespace skelarm;
 using report::Threshold;

@@ -8,7 +8,7 @@
 
 #include "cli_run.hpp"
 #include "engine/io/robot_file.hpp"
-#include "engine/kinematics.hpp"
+#include "engine/model/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace {

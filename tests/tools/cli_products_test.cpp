@@ -7,6 +7,7 @@
 
 #include "cli_run.hpp"
 #include "test_support.hpp"
+#include "support/skip.hpp"
 
 using namespace skelarm;
 namespace fs = std::filesystem;
@@ -106,7 +107,7 @@ TEST_CASE("thresholds gate the exit code; an unknown metric is bad input and wri
 TEST_CASE("render LOG and report LOG work on the reference implementation's log", "[cli][products]") {
   const fs::path ref = test::reference_path("reach_computed_torque.sklog.npz");
   if (!fs::exists(ref)) {
-    WARN("reference log absent: skipped");
+    SKELARM_SKIP("reference log absent: skipped");
     return;
   }
   const auto scenarios = test::load_reference_json("scenarios.json");
@@ -185,7 +186,7 @@ TEST_CASE("render --video pipes the frames to ffmpeg, and says so when ffmpeg is
   CHECK_THAT(missing.err, Catch::Contains("ffmpeg") && Catch::Contains("not installed"));
   CHECK(!fs::exists(dir / "v.mp4"));
   if (!fs::exists("/usr/bin/ffmpeg")) {
-    WARN("ffmpeg is not installed: the video itself is not tested");
+    SKELARM_SKIP("ffmpeg is not installed: the video itself is not tested");
     return;
   }
   const auto r = test::run_skelarm({"render", "a/run.sklog.npz", "--out", "v", "--video", "v.mp4", "--quiet",
@@ -282,7 +283,7 @@ TEST_CASE("a log without an embedded scenario is drawn and measured from its arm
           "[cli][products]") {
   const fs::path demo = test::reference_path("demo_recording.sklog.npz");
   if (!fs::exists(demo)) {
-    WARN("reference recording absent: skipped");
+    SKELARM_SKIP("reference recording absent: skipped");
     return;
   }
   const fs::path dir = fresh_dir("products_log_only");

@@ -6,6 +6,7 @@
 #include "cli_run.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "test_support.hpp"
+#include "support/skip.hpp"
 
 using namespace skelarm;
 namespace fs = std::filesystem;
@@ -96,7 +97,7 @@ TEST_CASE("rerun reproduces a run bit for bit, also from the reference implement
 
   const fs::path ref = test::reference_path("reach_computed_torque.sklog.npz");
   if (!fs::exists(ref)) {
-    WARN("reference log absent: rerun conformance skipped");
+    SKELARM_SKIP("reference log absent: rerun conformance skipped");
     return;
   }
   const auto rr = test::run_skelarm({"rerun", ref.string(), "--out", "ref", "--quiet"}, dir);
@@ -182,7 +183,7 @@ TEST_CASE("every example scenario runs", "[cli][scenarios]") {
 TEST_CASE("the reference implementation's recording drives a tracking task", "[cli][scenarios]") {
   const fs::path demo = test::reference_path("demo_recording.sklog.npz");
   if (!fs::exists(demo)) {
-    WARN("reference recording absent: skipped");
+    SKELARM_SKIP("reference recording absent: skipped");
     return;
   }
   const fs::path dir = fresh_dir("reference_demo");

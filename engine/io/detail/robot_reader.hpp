@@ -3,7 +3,7 @@
 
 #include "engine/io/detail/table_reader.hpp"
 #include "engine/io/robot_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/io/scenario.hpp"
 
 namespace skelarm::io::detail {
 

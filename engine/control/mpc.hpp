@@ -1,0 +1,136 @@
+#pragma once
+/// @file Joint-space model predictive control: a finite-horizon torque sequence optimised by
+/// NLopt with the exact (adjoint) gradient of the rollout cost, first torque applied, shifted
+/// warm start.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "engine/control/controllers.hpp"
+#include "engine/model/dynamics.hpp"
+#include "engine/model/dynamics_derivatives.hpp"
+#include "engine/plan/reference.hpp"
+
+namespace skelarm {
+
+/// Settings of JointSpaceMPC. Weight vectors have one entry per joint (see expand_gain).
+struct MpcOptions {
+  int horizon{6};                  ///< prediction steps N
+  double dt{0.002};                ///< prediction step (s): the simulator's control step
+  Eigen::VectorXd q_weight;        ///< Q_q diagonal (1/rad²)
+  Eigen::VectorXd dq_weight;       ///< Q_q̇ diagonal
+  Eigen::VectorXd terminal_weight; ///< Q_f diagonal on e_q,N
+  double tau_weight{1e-3};         ///< R = tau_weight·I (1/(N·m)²)
+  Eigen::VectorXd tau_max;         ///< symmetric torque bound per joint (N·m); empty = none
+  double limit_weight{0.0};        ///< soft penalty on squared joint-limit violation
+  int max_iter{20};                ///< optimiser budget (see JointSpaceMPC)
+  bool hard_limits{false};         ///< q_min <= q_k <= q_max as constraints (SLSQP)
+  double endpoint_weight{0.0};     ///< Q_p = endpoint_weight·I on p(q_k) − p_r,k (1/m²)
+};
+
+/// MpcOptions with the scenario-format defaults for an n-joint arm.
+MpcOptions default_mpc_options(int dof, double dt);
+
+/// Statistics of the last solve.
+struct MpcSolveInfo {
+  double solve_time{0};     ///< wall-clock seconds of the optimisation
+  int evaluations{0};       ///< cost evaluations
+  int result{0};            ///< NLopt result code (nlopt_result)
+  bool fallback{false};     ///< the solve failed and the shifted previous solution was used
+  double cost{0};           ///< cost of the applied sequence
+  double max_violation{0};  ///< hard_limits: worst predicted limit violation (rad)
+  bool infeasible{false};   ///< hard_limits: violation above 1e-6 after the solve
+};
+
+/// The rollout cost and its exact gradient, separated from the optimiser so it can be tested.
+/// With z_0 the measured state and z_1..z_N predicted by semi-implicit Euler over FD,
+///   J = Σ_{k=1..N} (e_q,kᵀQ_q e_q,k + e_q̇,kᵀQ_q̇ e_q̇,k + L(q_k) + E(q_k)) + Σ_{k=0..N−1} τ_kᵀRτ_k
+///       + e_q,Nᵀ Q_f e_q,N,
+/// L the soft limit penalty limit_weight·Σ(violation²), E the endpoint term. The spec's sum runs
+/// over k = 0..N−1; its k = 0 state terms are constant, so the sum is taken over the predicted
+/// states instead, which also penalises the final velocity error.
+class MpcProblem {
+ public:
+  MpcProblem(ArmModel model, MpcOptions options);
+  int dof() const { return model_.dof(); }
+  int horizon() const { return options_.horizon; }
+  const MpcOptions& options() const { return options_; }
+  const ArmModel& model() const { return model_; }
+
+  /// Set the current state and the reference over the horizon: columns k = 0..N of q_r, q̇_r
+  /// (n×(N+1)) and, when endpoint_weight > 0, p_r (2×(N+1)).
+  void set_problem(const RobotState& state, const Eigen::MatrixXd& q_ref,
+                   const Eigen::MatrixXd& dq_ref, const Eigen::Matrix2Xd& p_ref);
+  /// Cost of the torque sequence u (n·N, τ_0 first); writes its gradient when grad != nullptr.
+  /// Returns +inf when the rollout fails (singular mass matrix or non-finite state).
+  double cost(const double* u, double* grad);
+  /// Predicted joint angles q_1..q_N of the last rollout, as limit constraints
+  /// c = [q_k − q_max; q_min − q_k] (2·n·N values, <= 0 when feasible) with their gradient
+  /// (row-major, (2nN)×(nN)) when grad != nullptr.
+  void limit_constraints(const double* u, double* c, double* grad);
+  /// Predicted states of the last rollout: q_k, q̇_k as columns k = 0..N.
+  const Eigen::MatrixXd& predicted_q() const { return q_; }
+  const Eigen::MatrixXd& predicted_dq() const { return dq_; }
+
+ private:
+  bool rollout(const double* u);
+  ArmModel model_;
+  MpcOptions options_;
+  Workspace ws_;
+  DerivativeWorkspace dws_;
+  Kinematics kin_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // H(q_k) factorisation per step
+  Eigen::MatrixXd q_, dq_, a_;                      // n×(N+1), n×(N+1), n×N
+  Eigen::MatrixXd q_ref_, dq_ref_;
+  Eigen::Matrix2Xd p_ref_;
+  Eigen::VectorXd q0_, dq0_, lam_q_, lam_dq_, g_a_, w_, tmp_;
+  Eigen::MatrixXd did_dq_, did_dv_, da_dq_, da_dv_;  // n×n
+  Eigen::MatrixXd sens_, sens_next_;                  // 2n×nN forward sensitivities
+  Eigen::Matrix2Xd jac_;
+  std::vector<double> last_u_;
+};
+
+/// Joint-space MPC tracker. Per control step (update): sample q_r, q̇_r at t + k·dt, optimise
+/// τ_0..τ_{N−1} from the shifted previous solution with NLopt L-BFGS (SLSQP with hard_limits),
+/// apply τ_0. max_iter bounds the cost evaluations at 3·max_iter (NLopt counts evaluations, not
+/// iterations); a failed solve falls back to the shifted previous solution and is counted.
+class JointSpaceMPC final : public TrackingController {
+ public:
+  /// `task` is needed only when endpoint_weight > 0.
+  JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReference> reference,
+                MpcOptions options, std::shared_ptr<const TaskReference> task = nullptr);
+  ~JointSpaceMPC() override;
+  JointSpaceMPC(const JointSpaceMPC&) = delete;
+  JointSpaceMPC& operator=(const JointSpaceMPC&) = delete;
+
+  std::string name() const override { return "JointSpaceMPC"; }
+  void reset(double t, const RobotState& state) override;
+  void update(double t, const RobotState& state) override;
+  void control(double t, const RobotState& state, Eigen::Ref<Eigen::VectorXd> tau) override;
+  std::vector<ChannelInfo> channels() const override;
+  void record(StateLog& log, int first_index) const override;
+
+  const MpcSolveInfo& last_solve() const { return info_; }
+  int solves() const { return solves_; }
+  int fallbacks() const { return fallbacks_; }
+  int infeasible_solves() const { return infeasible_; }
+  MpcProblem& problem() { return problem_; }
+  /// The current (optimised) torque sequence, τ_0 first.
+  const std::vector<double>& solution() const { return u_; }
+
+ private:
+  void shift_solution();
+  MpcProblem problem_;
+  std::shared_ptr<const TaskReference> task_;
+  void* opt_{nullptr};  // nlopt_opt
+  std::vector<double> u_, u_prev_, lb_, ub_, tol_, violation_;
+  Eigen::MatrixXd q_ref_h_, dq_ref_h_;
+  Eigen::Matrix2Xd p_ref_h_;
+  Eigen::VectorXd qk_, dqk_, ddqk_;
+  MpcSolveInfo info_;
+  int solves_{0}, fallbacks_{0}, infeasible_{0};
+};
+
+}  // namespace skelarm

@@ -1,0 +1,109 @@
+#include "engine/model/kinematics.hpp"
+
+#include <cassert>
+#include <cmath>
+
+namespace skelarm {
+
+Kinematics::Kinematics(const ArmModel& model)
+    : theta(Eigen::VectorXd::Zero(model.dof())),
+      omega(Eigen::VectorXd::Zero(model.dof())),
+      alpha(Eigen::VectorXd::Zero(model.dof())),
+      joint_pos(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
+      joint_vel(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
+      joint_acc(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
+      com_pos(Eigen::Matrix2Xd::Zero(2, model.dof())),
+      com_vel(Eigen::Matrix2Xd::Zero(2, model.dof())),
+      com_acc(Eigen::Matrix2Xd::Zero(2, model.dof())),
+      com_offset(Eigen::Matrix2Xd::Zero(2, model.dof())) {}
+
+namespace {
+
+enum class Level { position, velocity, acceleration };
+
+// One pass from base to tip; the level decides how many derivatives are propagated.
+template <Level level>
+void propagate(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef* dq,
+               const VecRef* ddq) {
+  const int n = model.dof();
+  assert(q.size() == n);
+  assert(dq == nullptr || dq->size() == n);
+  assert(ddq == nullptr || ddq->size() == n);
+  double th = 0, w = 0, a = 0;
+  Eigen::Vector2d p(model.base_length(), 0.0), v = Eigen::Vector2d::Zero(),
+                                               acc = Eigen::Vector2d::Zero();
+  kin.joint_pos.col(0) = p;
+  if constexpr (level != Level::position) kin.joint_vel.col(0).setZero();
+  if constexpr (level == Level::acceleration) kin.joint_acc.col(0).setZero();
+  for (int i = 0; i < n; ++i) {
+    const Link& link = model.link(i);
+    th += q[i];
+    const Eigen::Vector2d u(std::cos(th), std::sin(th));
+    const Eigen::Vector2d un = perp(u);
+    // COM offset rotated into the world frame; link span d = l·u.
+    const Eigen::Vector2d rc = link.com.x() * u + link.com.y() * un;
+    const Eigen::Vector2d d = link.length * u;
+    kin.theta[i] = th;
+    kin.com_offset.col(i) = rc;
+    kin.com_pos.col(i) = p + rc;
+    p += d;
+    kin.joint_pos.col(i + 1) = p;
+    if constexpr (level != Level::position) {
+      w += (*dq)[i];
+      kin.omega[i] = w;
+      // v_point = v_joint + ω·perp(r)
+      kin.com_vel.col(i) = v + w * perp(rc);
+      if constexpr (level == Level::acceleration) {
+        a += (*ddq)[i];
+        kin.alpha[i] = a;
+        // a_point = a_joint + α·perp(r) − ω²·r
+        kin.com_acc.col(i) = acc + a * perp(rc) - w * w * rc;
+        acc += a * perp(d) - w * w * d;
+        kin.joint_acc.col(i + 1) = acc;
+      }
+      v += w * perp(d);
+      kin.joint_vel.col(i + 1) = v;
+    }
+  }
+}
+
+}  // namespace
+
+void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q) {
+  propagate<Level::position>(model, kin, q, nullptr, nullptr);
+}
+
+void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef& dq) {
+  propagate<Level::velocity>(model, kin, q, &dq, nullptr);
+}
+
+void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef& dq,
+                        const VecRef& ddq) {
+  propagate<Level::acceleration>(model, kin, q, &dq, &ddq);
+}
+
+Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q) {
+  Eigen::Vector2d p(model.base_length(), 0.0);
+  double th = 0;
+  for (int i = 0; i < model.dof(); ++i) {
+    th += q[i];
+    p += model.link(i).length * Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
+  return p;
+}
+
+void endpoint_jacobian(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian) {
+  const Eigen::Index n = kin.theta.size();
+  const Eigen::Vector2d tip = kin.joint_pos.col(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    jacobian.col(i) = perp(tip - kin.joint_pos.col(i));
+}
+
+void endpoint_jacobian_dot(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian_dot) {
+  const Eigen::Index n = kin.theta.size();
+  const Eigen::Vector2d tip_vel = kin.joint_vel.col(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    jacobian_dot.col(i) = perp(tip_vel - kin.joint_vel.col(i));
+}
+
+}  // namespace skelarm

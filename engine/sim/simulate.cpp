@@ -1,0 +1,129 @@
+#include "engine/sim/simulate.hpp"
+#include "engine/base/text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/model/kinematics.hpp"
+
+namespace skelarm {
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok:
+      return "ok";
+    case RunStatus::diverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+Eigen::Vector2d disturbance_force(const std::vector<Disturbance>& disturbances, double t) {
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();
+  for (const Disturbance& d : disturbances)
+    if (t >= d.start && t < d.stop) f += d.force;
+  return f;
+}
+
+namespace {
+
+void validate(const ArmModel& plant, const RobotState& initial, const ControlledOptions& o) {
+  check_size("initial q", initial.q.size(), plant.dof());
+  check_size("initial dq", initial.dq.size(), plant.dof());
+  if (!(o.duration > 0) || !std::isfinite(o.duration))
+    throw std::invalid_argument("simulate_controlled: duration must be > 0, got " +
+                                format_number(o.duration));
+  if (!(o.dt > 0) || !std::isfinite(o.dt))
+    throw std::invalid_argument("simulate_controlled: dt must be > 0, got " + format_number(o.dt));
+  if (!initial.q.allFinite() || !initial.dq.allFinite())
+    throw std::invalid_argument("simulate_controlled: the initial state is not finite");
+  for (const Disturbance& d : o.disturbances)
+    if (!(d.start <= d.stop) || !d.force.allFinite())
+      throw std::invalid_argument("simulate_controlled: a disturbance needs start <= stop and a "
+                                  "finite force, got start " + format_number(d.start) + ", stop " +
+                                  format_number(d.stop));
+}
+
+}  // namespace
+
+ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initial,
+                                  Controller& controller, const ControlledOptions& options) {
+  validate(plant, initial, options);
+  const int n = plant.dof();
+  const long steps = std::lround(options.duration / options.dt);
+  const bool disturbed = !options.disturbances.empty();
+
+  ControlledRun run;
+  StateLog& log = run.log;
+  const int ch_q = log.add_channel({"q", n, "rad", "joint angle", joint_columns(n)});
+  const int ch_dq = log.add_channel({"dq", n, "rad/s", "joint velocity", joint_columns(n)});
+  const int ch_tau = log.add_channel({"tau", n, "N*m", "joint torque", joint_columns(n)});
+  int ch_ctrl = -1;
+  for (ChannelInfo& c : controller.channels()) {
+    const int i = log.add_channel(std::move(c));
+    if (ch_ctrl < 0) ch_ctrl = i;
+  }
+  const int ch_tip = log.add_channel({"tip", 2, "m", "endpoint position", {"x", "y"}});
+  const int ch_f = disturbed ? log.add_channel({"f_ext", 2, "N", "external endpoint force",
+                                                {"x", "y"}})
+                             : -1;
+  log.reserve(static_cast<std::size_t>(steps) + 1);
+  log.arm = plant;
+  log.producer = controller.name();
+
+  StepWorkspace ws(plant);
+  RobotState state = initial;
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
+  PointForce push = endpoint_force(plant, Eigen::Vector2d::Zero());
+  double t = 0.0;
+
+  auto diverge = [&](const std::string& why) {
+    run.status = RunStatus::diverged;
+    run.diverged_at = t;
+    run.reason = why;
+  };
+  // One frame: update → control → record. Returns false when the torque is not finite.
+  auto frame = [&]() {
+    controller.update(t, state);
+    controller.control(t, state, tau);
+    log.begin_frame(t);
+    log.set(ch_q, state.q);
+    log.set(ch_dq, state.dq);
+    log.set(ch_tau, tau);
+    if (ch_ctrl >= 0) controller.record(log, ch_ctrl);
+    log.set(ch_tip, endpoint_position(plant, state.q));
+    if (disturbed) {
+      push.force = disturbance_force(options.disturbances, t);
+      log.set(ch_f, push.force);
+    }
+    return tau.allFinite();
+  };
+
+  controller.reset(t, state);
+  const long progress_every = std::max(1L, steps / 100);
+  for (long k = 0; k < steps; ++k) {
+    if (options.progress && k % progress_every == 0) options.progress(k, steps);
+    if (!frame()) {
+      diverge("non-finite torque from " + controller.name());
+      return run;
+    }
+    const std::span<const PointForce> external(&push, disturbed ? 1 : 0);
+    if (!semi_implicit_euler_step(plant, ws, state, tau, options.dt, false, external)) {
+      diverge("singular mass matrix");
+      return run;
+    }
+    if (options.enforce_limits && apply_joint_stops(plant, state) > 0) ++run.limit_contacts;
+    t += options.dt;
+    if (!state.q.allFinite() || !state.dq.allFinite()) {
+      diverge("non-finite joint state");
+      return run;
+    }
+  }
+  if (!frame()) diverge("non-finite torque from " + controller.name());
+  if (options.progress) options.progress(steps, steps);
+  return run;
+}
+
+}  // namespace skelarm

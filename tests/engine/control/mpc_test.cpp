@@ -1,0 +1,303 @@
+// MPC: exact derivatives of the rollout cost and constraints, solver behaviour and fallbacks.
+#include "engine/control/mpc.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "engine/model/dynamics_derivatives.hpp"
+#include "engine/sim/simulate.hpp"
+#include "engine/plan/trajectory.hpp"
+#include "test_support.hpp"
+
+using namespace skelarm;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+// Central differences with step h have truncation error O(h²·f''') and round-off O(ε f / h);
+// h = 1e-6 balances them at ~1e-9 relative for these O(1) quantities.
+constexpr double kFdStep = 1e-6;
+constexpr double kFdRelTol = 1e-6;
+constexpr double kFdAbsTol = 1e-7;
+// The rollout cost reaches 1e3..1e5 in the gradient test; a larger step keeps round-off small.
+constexpr double kCostFdStep = 1e-4;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// A joint reference holding fixed values (q_r, q̇_r) with q̈_r = 0.
+class ConstantReference final : public JointReference {
+ public:
+  ConstantReference(Eigen::VectorXd q, Eigen::VectorXd dq) : q_(std::move(q)), dq_(std::move(dq)) {}
+  int dof() const override { return static_cast<int>(q_.size()); }
+  void sample(double, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> dq,
+              Eigen::Ref<Eigen::VectorXd> ddq) const override {
+    q = q_;
+    dq = dq_;
+    ddq.setZero();
+  }
+
+ private:
+  Eigen::VectorXd q_, dq_;
+};
+
+// Task reference at a fixed point.
+class FixedPoint final : public TaskReference {
+ public:
+  explicit FixedPoint(Eigen::Vector2d p) : p_(p) {}
+  TaskSample sample(double) const override { return {p_, {0, 0}, {0, 0}}; }
+
+ private:
+  Eigen::Vector2d p_;
+};
+
+}  // namespace
+
+TEST_CASE("inverse dynamics derivatives match central differences", "[mpc][derivatives]") {
+  std::mt19937_64 rng(7);
+  for (int n = 1; n <= 7; ++n) {
+    const ArmModel arm = test::random_arm(n, rng).with_gravity({0.3, -9.81});
+    Workspace ws(arm);
+    DerivativeWorkspace dws(arm);
+    const Eigen::VectorXd q = test::random_vector(n, rng, -3, 3);
+    const Eigen::VectorXd dq = test::random_vector(n, rng, -2, 2);
+    const Eigen::VectorXd ddq = test::random_vector(n, rng, -5, 5);
+    Eigen::MatrixXd dq_an(n, n), dv_an(n, n), dq_fd(n, n), dv_fd(n, n);
+    inverse_dynamics_derivatives(arm, dws, q, dq, ddq, dq_an, dv_an);
+    Eigen::VectorXd tp(n), tm(n);
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += kFdStep;
+      qm[j] -= kFdStep;
+      inverse_dynamics(arm, ws, qp, dq, ddq, {}, tp);
+      inverse_dynamics(arm, ws, qm, dq, ddq, {}, tm);
+      dq_fd.col(j) = (tp - tm) / (2 * kFdStep);
+      Eigen::VectorXd vp = dq, vm = dq;
+      vp[j] += kFdStep;
+      vm[j] -= kFdStep;
+      inverse_dynamics(arm, ws, q, vp, ddq, {}, tp);
+      inverse_dynamics(arm, ws, q, vm, ddq, {}, tm);
+      dv_fd.col(j) = (tp - tm) / (2 * kFdStep);
+    }
+    INFO("links: " << n);
+    SKELARM_REQUIRE_NEAR(dq_an, dq_fd, kFdRelTol, kFdAbsTol);
+    SKELARM_REQUIRE_NEAR(dv_an, dv_fd, kFdRelTol, kFdAbsTol);
+  }
+}
+
+TEST_CASE("MPC cost gradient is exact (adjoint vs central differences)", "[mpc][gradient]") {
+  std::mt19937_64 rng(11);
+  for (int n : {1, 2, 4, 7}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const ArmModel arm =
+          test::random_arm(n, rng, true).with_gravity({0, variant == 2 ? -9.81 : 0});
+      MpcOptions o = default_mpc_options(n, 0.02);
+      o.horizon = 5;
+      o.limit_weight = variant == 2 ? 100.0 : 0.0;
+      o.endpoint_weight = variant >= 1 ? 30.0 : 0.0;
+      MpcProblem problem(arm, o);
+      // Start near a limit with a velocity that drives through it so the penalty is exercised.
+      RobotState s{arm.q_max() - Eigen::VectorXd::Constant(n, 0.01),
+                   Eigen::VectorXd::Constant(n, 2.0)};
+      const Eigen::MatrixXd qr = Eigen::MatrixXd::Random(n, o.horizon + 1) * 0.5;
+      const Eigen::MatrixXd dqr = Eigen::MatrixXd::Random(n, o.horizon + 1);
+      const Eigen::Matrix2Xd pr = Eigen::Matrix2Xd::Random(2, o.horizon + 1);
+      problem.set_problem(s, qr, dqr, pr);
+      const int nu = n * o.horizon;
+      std::vector<double> u(static_cast<std::size_t>(nu)), g(u.size());
+      for (double& x : u)
+        x = std::uniform_real_distribution<double>(-2, 2)(rng);
+      const double J = problem.cost(u.data(), g.data());
+      REQUIRE(std::isfinite(J));
+      for (int j = 0; j < nu; ++j) {
+        std::vector<double> up = u, um = u;
+        up[static_cast<std::size_t>(j)] += kCostFdStep;
+        um[static_cast<std::size_t>(j)] -= kCostFdStep;
+        const double fd = (problem.cost(up.data(), nullptr) - problem.cost(um.data(), nullptr)) /
+                          (2 * kCostFdStep);
+        // Round-off of the difference quotient is ~eps*|J|/h; the h^2 truncation is far below.
+        const double tol =
+            kFdRelTol * std::abs(fd) + 100 * kEps * std::max(1.0, std::abs(J)) / kCostFdStep;
+        INFO("links " << n << ", variant " << variant << ", variable " << j);
+        REQUIRE_THAT(g[static_cast<std::size_t>(j)], WithinAbs(fd, tol));
+      }
+    }
+  }
+}
+
+TEST_CASE("MPC limit constraint gradient matches central differences", "[mpc][gradient]") {
+  std::mt19937_64 rng(5);
+  const int n = 3;
+  const ArmModel arm = test::random_arm(n, rng, true);
+  MpcOptions o = default_mpc_options(n, 0.05);
+  o.horizon = 4;
+  o.hard_limits = true;
+  MpcProblem problem(arm, o);
+  RobotState s{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Constant(n, 1.0)};
+  problem.set_problem(s, Eigen::MatrixXd::Zero(n, 5), Eigen::MatrixXd::Zero(n, 5),
+                      Eigen::Matrix2Xd::Zero(2, 5));
+  const int nu = n * o.horizon, m = 2 * nu;
+  std::vector<double> u(static_cast<std::size_t>(nu)), c(static_cast<std::size_t>(m)),
+      grad(static_cast<std::size_t>(m * nu)), cp(c.size()), cm(c.size());
+  for (double& x : u)
+    x = std::uniform_real_distribution<double>(-1, 1)(rng);
+  problem.limit_constraints(u.data(), c.data(), grad.data());
+  for (int j = 0; j < nu; ++j) {
+    std::vector<double> up = u, um = u;
+    up[static_cast<std::size_t>(j)] += kFdStep;
+    um[static_cast<std::size_t>(j)] -= kFdStep;
+    problem.limit_constraints(up.data(), cp.data(), nullptr);
+    problem.limit_constraints(um.data(), cm.data(), nullptr);
+    for (int i = 0; i < m; ++i) {
+      const double fd =
+          (cp[static_cast<std::size_t>(i)] - cm[static_cast<std::size_t>(i)]) / (2 * kFdStep);
+      INFO("constraint " << i << ", variable " << j);
+      REQUIRE_THAT(grad[static_cast<std::size_t>(i * nu + j)], WithinAbs(fd, kFdAbsTol));
+    }
+  }
+}
+
+TEST_CASE("MPC respects the torque bound and still tracks", "[mpc]") {
+  const ArmModel arm = default_two_link_arm();
+  const Eigen::VectorXd q0 = Eigen::Vector2d(0.6, 1.0);
+  const Eigen::VectorXd target = Eigen::Vector2d(0.9, 0.6);
+  auto ref = std::make_shared<ConstantReference>(target, Eigen::Vector2d::Zero());
+  MpcOptions o = default_mpc_options(2, 0.02);
+  constexpr double kTauMax = 0.5;  // well below what an unconstrained step change would ask for
+  o.tau_max = Eigen::Vector2d::Constant(kTauMax);
+  JointSpaceMPC mpc(arm, ref, o);
+  ControlledOptions so;
+  so.duration = 3.0;
+  so.dt = 0.02;
+  const ControlledRun run = simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, mpc, so);
+  REQUIRE(run.status == RunStatus::ok);
+  const int tau = run.log.index("tau");
+  double peak = 0;
+  bool saturated = false;
+  for (std::size_t k = 0; k < run.log.frames(); ++k) {
+    peak = std::max(peak, run.log.at(tau, k).cwiseAbs().maxCoeff());
+    saturated = saturated || run.log.at(tau, k).cwiseAbs().maxCoeff() > kTauMax - 1e-9;
+  }
+  CHECK(peak <= kTauMax);
+  CHECK(saturated);  // the bound was active, so this test exercises it
+  const int q = run.log.index("q");
+  const Eigen::VectorXd q_final = run.log.at(q, run.log.frames() - 1);
+  CHECK((q_final - target).norm() < 0.02);
+  CHECK(mpc.fallbacks() == 0);
+}
+
+TEST_CASE("MPC falls back to the shifted solution when the cost is not finite", "[mpc]") {
+  const ArmModel arm = default_two_link_arm();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto ref =
+      std::make_shared<ConstantReference>(Eigen::Vector2d(nan, 0.0), Eigen::Vector2d::Zero());
+  JointSpaceMPC mpc(arm, ref, default_mpc_options(2, 0.05));
+  ControlledOptions so;
+  so.duration = 0.5;
+  so.dt = 0.05;
+  const ControlledRun run =
+      simulate_controlled(arm, {Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d::Zero()}, mpc, so);
+  CHECK(run.status == RunStatus::ok);
+  CHECK(mpc.fallbacks() == mpc.solves());
+  CHECK(mpc.solves() == 11);
+  const int fb = run.log.index("mpc_fallback");
+  CHECK(run.log.at(fb, 3)[0] == 1.0);
+}
+
+TEST_CASE("MPC endpoint weight needs a task reference", "[mpc]") {
+  const ArmModel arm = default_two_link_arm();
+  auto ref = std::make_shared<ConstantReference>(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  MpcOptions o = default_mpc_options(2, 0.05);
+  o.endpoint_weight = 1.0;
+  CHECK_THROWS_WITH(JointSpaceMPC(arm, ref, o),
+                    "mpc: endpoint_weight > 0 needs a task-space reference");
+  CHECK_NOTHROW(JointSpaceMPC(arm, ref, o, std::make_shared<FixedPoint>(Eigen::Vector2d(1, 1))));
+  o.horizon = 0;
+  CHECK_THROWS_WITH(JointSpaceMPC(arm, ref, o), "mpc: horizon must be >= 1, got 0");
+}
+
+namespace {
+
+std::shared_ptr<SampledJointReference> reach_reference(const nlohmann::json& jr) {
+  return std::make_shared<SampledJointReference>(
+      jr["times"].get<std::vector<double>>(), test::to_matrix(jr["q"]), test::to_matrix(jr["dq"]),
+      test::to_matrix(jr["ddq"]));
+}
+
+double mpc_reach_final_error(const nlohmann::json& run, double dt, int* fallbacks) {
+  const ArmModel arm = default_two_link_arm();
+  auto reference = reach_reference(run["joint_reference"]);
+  MpcOptions o = default_mpc_options(2, dt);  // horizon 6, max_iter 20: the scenario defaults
+  JointSpaceMPC mpc(arm, reference, o);
+  ControlledOptions so;
+  so.duration = 2.0;
+  so.dt = dt;
+  const RobotState start{test::to_vector(run["resolved"]["initial_q"]), Eigen::Vector2d::Zero()};
+  const ControlledRun r = simulate_controlled(arm, start, mpc, so);
+  REQUIRE(r.status == RunStatus::ok);
+  *fallbacks = mpc.fallbacks();
+  const Eigen::Vector2d tip = r.log.at(r.log.index("tip"), r.log.frames() - 1);
+  return (tip - Eigen::Vector2d(0.55, 1.21)).norm();
+}
+
+}  // namespace
+
+TEST_CASE("MPC reach is no worse than the reference implementation", "[mpc][acceptance]") {
+  const auto ref = test::load_reference_json("scenarios.json");
+  if (!ref) return;
+  const nlohmann::json& run = (*ref)["runs"][0];
+  int fallbacks = -1;
+  // The reference's L-BFGS-B MPC reached 2.01 mm at dt = 0.05 (scenarios.json run 1) and
+  // 0.90 mm at dt = 0.002 (issue figure).
+  const double coarse = mpc_reach_final_error(run, 0.05, &fallbacks);
+  CHECK(fallbacks == 0);
+  CHECK(coarse <= (*ref)["runs"][1]["final_endpoint_error"].get<double>());
+  const double fine = mpc_reach_final_error(run, 0.002, &fallbacks);
+  CHECK(fallbacks == 0);
+  CHECK(fine <= 0.90e-3);
+  WARN("MPC reach final endpoint error: " << coarse * 1e3 << " mm at dt 0.05, " << fine * 1e3
+                                          << " mm at dt 0.002");
+}
+
+TEST_CASE("hard_limits keeps the arm off a stop that the soft penalty hits", "[mpc][limits]") {
+  // Joint 2 may not exceed 60°; the reference asks for 100°.
+  constexpr double kDeg = M_PI / 180.0;
+  std::vector<Link> links = default_two_link_arm().links();
+  links[1].q_min = -90 * kDeg;
+  links[1].q_max = 60 * kDeg;
+  const ArmModel arm(0.0, links);
+  const Eigen::VectorXd q0 = Eigen::Vector2d(30 * kDeg, 20 * kDeg);
+  const Eigen::VectorXd q1 = Eigen::Vector2d(10 * kDeg, 100 * kDeg);
+  auto reference =
+      std::make_shared<PointToPointJointReference>(q0, q1, 1.0, Schedule::minimum_jerk);
+  ControlledOptions so;
+  so.duration = 1.5;
+  so.dt = 0.01;
+  MpcOptions o = default_mpc_options(2, so.dt);
+  o.limit_weight = 100.0;
+
+  JointSpaceMPC soft(arm, reference, o);
+  const ControlledRun pinned = simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, soft, so);
+  REQUIRE(pinned.status == RunStatus::ok);
+  CHECK(pinned.limit_contacts > 10);  // pressed against the stop for many steps
+  const int q = pinned.log.index("q");
+  CHECK(pinned.log.at(q, pinned.log.frames() - 1)[1] == links[1].q_max);
+
+  o.hard_limits = true;
+  JointSpaceMPC hard(arm, reference, o);
+  const ControlledRun held = simulate_controlled(arm, {q0, Eigen::Vector2d::Zero()}, hard, so);
+  REQUIRE(held.status == RunStatus::ok);
+  CHECK(held.limit_contacts == 0);
+  CHECK(hard.infeasible_solves() == 0);
+  CHECK(hard.fallbacks() == 0);
+  const int viol = held.log.index("mpc_max_violation");
+  double worst_violation = 0, highest = -1e9;
+  for (std::size_t k = 0; k < held.log.frames(); ++k) {
+    worst_violation = std::max(worst_violation, held.log.at(viol, k)[0]);
+    highest = std::max(highest, held.log.at(q, k)[1]);
+  }
+  CHECK(worst_violation <= 1e-6);
+  CHECK(highest < links[1].q_max);
+  CHECK(highest > links[1].q_max - 0.01);  // it does go as far as it may
+}
