@@ -1,5 +1,8 @@
 #include "engine/model/dynamics.hpp"
 
+#include "engine/model/cholesky.hpp"
+#include "engine/model/dual.hpp"
+
 #include <cassert>
 #include <cmath>
 #include <sstream>
@@ -9,13 +12,13 @@ namespace skelarm {
 
 PointForce endpoint_force(const ArmModel& model, const Eigen::Vector2d& force) {
   const int last = model.dof() - 1;
-  return PointForce{last, Eigen::Vector2d(model.link(last).length, 0.0), force};
+  return PointForce{
+      .link = last, .point = Eigen::Vector2d(model.link(last).length, 0.0), .force = force};
 }
 
 Workspace::Workspace(const ArmModel& model)
     : kin(model),
       mass_matrix(Eigen::MatrixXd::Zero(model.dof(), model.dof())),
-      llt(model.dof()),
       bias(Eigen::VectorXd::Zero(model.dof())),
       rhs(Eigen::VectorXd::Zero(model.dof())),
       zeros(Eigen::VectorXd::Zero(model.dof())),
@@ -26,30 +29,35 @@ Workspace::Workspace(const ArmModel& model)
 
 namespace {
 
-// Backward Newton–Euler pass over kinematics already in ws.kin (with accelerations), under
+// Backward Newton–Euler pass over kinematics already in `kin` (with accelerations), under
 // gravity g (the model's, or zero for the kinetic-energy rate).
-void backward_pass(const ArmModel& model, const Kinematics& kin, const Eigen::Vector2d& g,
-                   std::span<const PointForce> external, Eigen::Ref<Eigen::VectorXd> tau) {
+template <class Scalar>
+void backward_pass(const ArmModel& model, const KinematicsT<Scalar>& kin, const Eigen::Vector2d& g,
+                   std::span<const PointForce> external, Eigen::Ref<VectorT<Scalar>> tau) {
+  using Vec2 = Vec2T<Scalar>;
+  using std::cos;
+  using std::sin;
   const int n = model.dof();
-  Eigen::Vector2d f_next = Eigen::Vector2d::Zero();  // force of link i on link i+1
-  double n_next = 0;                                 // moment of link i on link i+1
+  const Vec2 gravity = g.cast<Scalar>();
+  Vec2 f_next = Vec2::Zero();  // force of link i on link i+1
+  Scalar n_next = 0;           // moment of link i on link i+1
   for (int i = n - 1; i >= 0; --i) {
     const Link& link = model.link(i);
-    const Eigen::Vector2d rc = kin.com_offset.col(i);
-    const Eigen::Vector2d d = kin.joint_pos.col(i + 1) - kin.joint_pos.col(i);
+    const Vec2 rc = kin.com_offset.col(i);
+    const Vec2 d = kin.joint_pos.col(i + 1) - kin.joint_pos.col(i);
     // F_i = m_i (a_ci − g): net force the link needs besides its neighbours and gravity.
-    const Eigen::Vector2d inertial = link.mass * (kin.com_acc.col(i) - g);
-    Eigen::Vector2d f = inertial + f_next;
+    const Vec2 inertial = link.mass * (kin.com_acc.col(i) - gravity);
+    Vec2 f = inertial + f_next;
     // Moments about joint i: n_i = n_{i+1} + d × f_{i+1} + r_c × F_i + I α − Σ r_e × F_e.
-    double m = n_next + cross(d, f_next) + cross(rc, inertial) + link.inertia * kin.alpha[i];
+    Scalar m = n_next + cross(d, f_next) + cross(rc, inertial) + link.inertia * kin.alpha[i];
     for (const PointForce& e : external) {
       assert(e.link >= 0 && e.link < n);
       if (e.link != i) continue;
-      const double c = std::cos(kin.theta[i]), s = std::sin(kin.theta[i]);
-      const Eigen::Vector2d re(c * e.point.x() - s * e.point.y(),
-                               s * e.point.x() + c * e.point.y());
-      f -= e.force;
-      m -= cross(re, e.force);
+      const Scalar c = cos(kin.theta[i]), s = sin(kin.theta[i]);
+      const Vec2 re(c * e.point.x() - s * e.point.y(), s * e.point.x() + c * e.point.y());
+      const Vec2 fe = e.force.cast<Scalar>();
+      f -= fe;
+      m -= cross(re, fe);
     }
     tau[i] = m;
     f_next = f;
@@ -99,48 +107,17 @@ void composite_rigid_body(const ArmModel& model, Workspace& ws) {
 void bias_and_mass_matrix_under(const ArmModel& model, Workspace& ws, const VecRef& q,
                                 const VecRef& dq, const Eigen::Vector2d& g,
                                 std::span<const PointForce> external) {
-  forward_kinematics(model, ws.kin, q, dq, ws.zeros);
-  backward_pass(model, ws.kin, g, external, ws.bias);
+  rnea<double>(model, ws.kin, q, dq, ws.zeros, g, external, ws.bias);
   composite_rigid_body(model, ws);
 }
 
-// q̈ = H⁻¹(τ − b) into ws.rhs from ws.mass_matrix and ws.bias; false when H is not positive
-// definite. A plain Cholesky (H = L Lᵀ, then L y = τ − b, Lᵀ q̈ = y) on the workspace: for the
-// few joints of an arm, Eigen's dynamic-size LLT spends most of its time in blocking and
-// matrix-vector kernels sized for large matrices.
+// q̈ = H⁻¹(τ − b) into ws.rhs from ws.mass_matrix and ws.bias, factoring H into
+// ws.mass_matrix_factor; false when H is not positive definite.
 bool solve_accelerations(Workspace& ws, const VecRef& tau) {
-  const Eigen::Index n = ws.mass_matrix.rows();
-  assert(tau.size() == n);
-  const Eigen::MatrixXd& H = ws.mass_matrix;
-  Eigen::MatrixXd& L = ws.mass_matrix_factor;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double d = H(j, j);
-    for (Eigen::Index k = 0; k < j; ++k)
-      d -= L(j, k) * L(j, k);
-    // Not positive (or NaN): H is singular or indefinite, as Eigen's LLT reports it.
-    if (!(d > 0)) return false;
-    const double ljj = std::sqrt(d);
-    L(j, j) = ljj;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = H(i, j);
-      for (Eigen::Index k = 0; k < j; ++k)
-        v -= L(i, k) * L(j, k);
-      L(i, j) = v / ljj;
-    }
-  }
-  Eigen::VectorXd& x = ws.rhs;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double v = tau[i] - ws.bias[i];
-    for (Eigen::Index k = 0; k < i; ++k)
-      v -= L(i, k) * x[k];
-    x[i] = v / L(i, i);
-  }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    double v = x[i];
-    for (Eigen::Index k = i + 1; k < n; ++k)
-      v -= L(k, i) * x[k];
-    x[i] = v / L(i, i);
-  }
+  assert(tau.size() == ws.mass_matrix.rows());
+  if (!cholesky_factor(ws.mass_matrix, ws.mass_matrix_factor)) return false;
+  ws.rhs = tau - ws.bias;
+  cholesky_solve_in_place(ws.mass_matrix_factor, ws.rhs);
   return true;
 }
 
@@ -156,12 +133,26 @@ bool solve_accelerations(Workspace& ws, const VecRef& tau) {
 
 }  // namespace
 
+template <class Scalar>
+void rnea(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Scalar>& q,
+          const VecRefT<Scalar>& dq, const VecRefT<Scalar>& ddq, const Eigen::Vector2d& g,
+          std::span<const PointForce> external, Eigen::Ref<VectorT<Scalar>> tau) {
+  assert(tau.size() == model.dof());
+  forward_kinematics_all<Scalar>(model, kin, q, dq, ddq);
+  backward_pass<Scalar>(model, kin, g, external, tau);
+}
+
+template void rnea<double>(const ArmModel&, Kinematics&, const VecRef&, const VecRef&,
+                           const VecRef&, const Eigen::Vector2d&, std::span<const PointForce>,
+                           Eigen::Ref<Eigen::VectorXd>);
+template void rnea<Dual>(const ArmModel&, KinematicsT<Dual>&, const VecRefT<Dual>&,
+                         const VecRefT<Dual>&, const VecRefT<Dual>&, const Eigen::Vector2d&,
+                         std::span<const PointForce>, Eigen::Ref<VectorT<Dual>>);
+
 void inverse_dynamics(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
                       const VecRef& ddq, std::span<const PointForce> external,
                       Eigen::Ref<Eigen::VectorXd> tau) {
-  assert(tau.size() == model.dof());
-  forward_kinematics(model, ws.kin, q, dq, ddq);
-  backward_pass(model, ws.kin, model.gravity(), external, tau);
+  rnea<double>(model, ws.kin, q, dq, ddq, model.gravity(), external, tau);
 }
 
 void mass_matrix(const ArmModel& model, Workspace& ws, const VecRef& q) {
@@ -171,8 +162,7 @@ void mass_matrix(const ArmModel& model, Workspace& ws, const VecRef& q) {
 
 void bias(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
           std::span<const PointForce> external) {
-  forward_kinematics(model, ws.kin, q, dq, ws.zeros);
-  backward_pass(model, ws.kin, model.gravity(), external, ws.bias);
+  rnea<double>(model, ws.kin, q, dq, ws.zeros, model.gravity(), external, ws.bias);
 }
 
 void bias_and_mass_matrix(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,

@@ -1,7 +1,6 @@
 #pragma once
 /// @file Rigid-body dynamics of the planar arm: RNEA, CRBA, forward dynamics, energy.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <span>
 
@@ -12,8 +11,9 @@ namespace skelarm {
 
 /// An external force (N, world frame) applied at a point fixed in a link.
 struct PointForce {
-  int link{0};                                     ///< 0-based link index
-  Eigen::Vector2d point{Eigen::Vector2d::Zero()};  ///< application point from the link's joint, link frame (m)
+  int link{0};  ///< 0-based link index
+  Eigen::Vector2d point{
+      Eigen::Vector2d::Zero()};  ///< application point from the link's joint, link frame (m)
   Eigen::Vector2d force{Eigen::Vector2d::Zero()};  ///< force in the base frame (N)
   bool operator==(const PointForce&) const = default;
 };
@@ -27,20 +27,25 @@ struct Workspace {
   explicit Workspace(const ArmModel& model);
 
   Kinematics kin;
-  Eigen::MatrixXd mass_matrix;      ///< H(q), n×n (filled by mass_matrix())
-  /// Spare factorisation scratch for callers. Forward dynamics no longer fills it: it factors H
-  /// into `mass_matrix_factor` (Eigen's dynamic-size LLT took ~60% of its time at n <= 7).
-  Eigen::LLT<Eigen::MatrixXd> llt;
-  Eigen::VectorXd bias;             ///< b(q, q̇) (filled by bias())
-  Eigen::VectorXd rhs;              ///< τ − b
-  Eigen::VectorXd zeros;            ///< n zeros
-  Eigen::VectorXd composite_mass;   ///< CRBA: mass of links i..n−1
+  Eigen::MatrixXd mass_matrix;        ///< H(q), n×n (filled by mass_matrix())
+  Eigen::VectorXd bias;               ///< b(q, q̇) (filled by bias())
+  Eigen::VectorXd rhs;                ///< τ − b
+  Eigen::VectorXd zeros;              ///< n zeros
+  Eigen::VectorXd composite_mass;     ///< CRBA: mass of links i..n−1
   Eigen::Matrix2Xd composite_moment;  ///< CRBA: Σ m_k (c_k − p_i) over k ≥ i
   Eigen::VectorXd composite_inertia;  ///< CRBA: Σ m_k |c_k − p_i|² + I_k over k ≥ i
   /// Lower Cholesky factor L of H = L Lᵀ (lower triangle only), filled by forward dynamics and
   /// kinetic_energy_rate; meaningful when they succeeded.
   Eigen::MatrixXd mass_matrix_factor;
 };
+
+/// τ = ID(q, q̇, q̈) by recursive Newton–Euler on any scalar (double, or Dual for its
+/// derivatives) under gravity g, with external forces; the kinematics stay in `kin`. The one
+/// RNEA behind inverse_dynamics, bias and inverse_dynamics_derivatives.
+template <class Scalar>
+void rnea(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Scalar>& q,
+          const VecRefT<Scalar>& dq, const VecRefT<Scalar>& ddq, const Eigen::Vector2d& g,
+          std::span<const PointForce> external, Eigen::Ref<VectorT<Scalar>> tau);
 
 /// τ = ID(q, q̇, q̈) by recursive Newton–Euler, with the model's gravity and external forces.
 void inverse_dynamics(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
@@ -75,7 +80,7 @@ double kinetic_energy(const ArmModel& model, Workspace& ws, const VecRef& q, con
 
 /// dKE/dt = q̇ · (H q̈ + b) with q̈ the forward dynamics of τ under zero gravity (W); matches
 /// the reference implementation's compute_kinetic_energy_rate.
-double kinetic_energy_rate(const ArmModel& model, Workspace& ws, const VecRef& q,
-                           const VecRef& dq, const VecRef& tau);
+double kinetic_energy_rate(const ArmModel& model, Workspace& ws, const VecRef& q, const VecRef& dq,
+                           const VecRef& tau);
 
 }  // namespace skelarm

@@ -3,46 +3,37 @@
 #include <cassert>
 #include <cmath>
 
-namespace skelarm {
+#include "engine/model/dual.hpp"
 
-Kinematics::Kinematics(const ArmModel& model)
-    : theta(Eigen::VectorXd::Zero(model.dof())),
-      omega(Eigen::VectorXd::Zero(model.dof())),
-      alpha(Eigen::VectorXd::Zero(model.dof())),
-      joint_pos(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
-      joint_vel(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
-      joint_acc(Eigen::Matrix2Xd::Zero(2, model.dof() + 1)),
-      com_pos(Eigen::Matrix2Xd::Zero(2, model.dof())),
-      com_vel(Eigen::Matrix2Xd::Zero(2, model.dof())),
-      com_acc(Eigen::Matrix2Xd::Zero(2, model.dof())),
-      com_offset(Eigen::Matrix2Xd::Zero(2, model.dof())) {}
+namespace skelarm {
 
 namespace {
 
 enum class Level { position, velocity, acceleration };
 
-// One pass from base to tip; the level decides how many derivatives are propagated.
-template <Level level>
-void propagate(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef* dq,
-               const VecRef* ddq) {
+// One pass from base to tip; the level decides how many derivatives are propagated. The
+// scalar is double for the simulation and Dual for the derivatives of inverse dynamics.
+template <Level level, class Scalar>
+void propagate(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Scalar>& q,
+               const VecRefT<Scalar>* dq, const VecRefT<Scalar>* ddq) {
+  using Vec2 = Vec2T<Scalar>;
   const int n = model.dof();
   assert(q.size() == n);
   assert(dq == nullptr || dq->size() == n);
   assert(ddq == nullptr || ddq->size() == n);
-  double th = 0, w = 0, a = 0;
-  Eigen::Vector2d p(model.base_length(), 0.0), v = Eigen::Vector2d::Zero(),
-                                               acc = Eigen::Vector2d::Zero();
+  Scalar th = 0, w = 0, a = 0;
+  Vec2 p(model.base_length(), 0.0), v = Vec2::Zero(), acc = Vec2::Zero();
   kin.joint_pos.col(0) = p;
   if constexpr (level != Level::position) kin.joint_vel.col(0).setZero();
   if constexpr (level == Level::acceleration) kin.joint_acc.col(0).setZero();
   for (int i = 0; i < n; ++i) {
     const Link& link = model.link(i);
     th += q[i];
-    const Eigen::Vector2d u(std::cos(th), std::sin(th));
-    const Eigen::Vector2d un = perp(u);
+    const Vec2 u = direction(th);
+    const Vec2 un = perp(u);
     // COM offset rotated into the world frame; link span d = l·u.
-    const Eigen::Vector2d rc = link.com.x() * u + link.com.y() * un;
-    const Eigen::Vector2d d = link.length * u;
+    const Vec2 rc = link.com.x() * u + link.com.y() * un;
+    const Vec2 d = link.length * u;
     kin.theta[i] = th;
     kin.com_offset.col(i) = rc;
     kin.com_pos.col(i) = p + rc;
@@ -70,11 +61,11 @@ void propagate(const ArmModel& model, Kinematics& kin, const VecRef& q, const Ve
 }  // namespace
 
 void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q) {
-  propagate<Level::position>(model, kin, q, nullptr, nullptr);
+  propagate<Level::position, double>(model, kin, q, nullptr, nullptr);
 }
 
 void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef& dq) {
-  propagate<Level::velocity>(model, kin, q, &dq, nullptr);
+  propagate<Level::velocity, double>(model, kin, q, &dq, nullptr);
 }
 
 void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q, const VecRef& dq,
@@ -82,12 +73,25 @@ void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q,
   propagate<Level::acceleration>(model, kin, q, &dq, &ddq);
 }
 
+template <class Scalar>
+void forward_kinematics_all(const ArmModel& model, KinematicsT<Scalar>& kin,
+                            const VecRefT<Scalar>& q, const VecRefT<Scalar>& dq,
+                            const VecRefT<Scalar>& ddq) {
+  propagate<Level::acceleration>(model, kin, q, &dq, &ddq);
+}
+
+template void forward_kinematics_all<double>(const ArmModel&, Kinematics&, const VecRef&,
+                                             const VecRef&, const VecRef&);
+template void forward_kinematics_all<Dual>(const ArmModel&, KinematicsT<Dual>&,
+                                           const VecRefT<Dual>&, const VecRefT<Dual>&,
+                                           const VecRefT<Dual>&);
+
 Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q) {
   Eigen::Vector2d p(model.base_length(), 0.0);
   double th = 0;
   for (int i = 0; i < model.dof(); ++i) {
     th += q[i];
-    p += model.link(i).length * Eigen::Vector2d(std::cos(th), std::sin(th));
+    p += model.link(i).length * direction(th);
   }
   return p;
 }

@@ -7,25 +7,26 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <numbers>
 #include <vector>
 
 #include "engine/model/arm_model.hpp"
+#include "engine/model/cholesky.hpp"
 #include "engine/model/dynamics.hpp"
+#include "engine/model/dynamics_derivatives.hpp"
 
 namespace {
 
 skelarm::Link make_link(double length, double mass, double inertia, double com_x, double q_min,
                         double q_max) {
-  skelarm::Link l;
-  l.length = length;
-  l.mass = mass;
-  l.inertia = inertia;
-  l.com = {com_x, 0.0};
-  l.q_min = q_min;
-  l.q_max = q_max;
-  return l;
+  return skelarm::Link{.length = length,
+                       .mass = mass,
+                       .inertia = inertia,
+                       .com = {com_x, 0.0},
+                       .q_min = q_min,
+                       .q_max = q_max};
 }
 
 // simple_robot (2 links), four_dof_robot (4 links), and a 7-link arm of similar proportions.
@@ -90,8 +91,56 @@ void BM_MassMatrix(benchmark::State& state) {
   }
 }
 
+// ∂τ/∂q and ∂τ/∂q̇ by the dual-number RNEA (2n passes), as each MPC gradient step needs.
+void BM_InverseDynamicsDerivatives(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), kGravity);
+  const auto n = static_cast<Eigen::Index>(state.range(0));
+  skelarm::DerivativeWorkspace dws(f.arm);
+  Eigen::MatrixXd dtau_dq(n, n), dtau_dv(n, n);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.q.data());
+    skelarm::inverse_dynamics_derivatives(f.arm, dws, f.q, f.dq, f.ddq, {}, dtau_dq, dtau_dv);
+    benchmark::DoNotOptimize(dtau_dq.data());
+    benchmark::DoNotOptimize(dtau_dv.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+// The two Cholesky factorisations of H(q) = L Lᵀ plus one solve: the engine's unblocked one
+// (forward dynamics) and Eigen's dynamic-size LLT (the MPC rollout), on the same mass matrix.
+void BM_CholeskySolve_Engine(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), kGravity);
+  skelarm::mass_matrix(f.arm, f.ws, f.q);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.ws.mass_matrix.data());
+    const bool ok = skelarm::cholesky_factor(f.ws.mass_matrix, f.ws.mass_matrix_factor);
+    f.out = f.tau;
+    skelarm::cholesky_solve_in_place(f.ws.mass_matrix_factor, f.out);
+    benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(f.out.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_CholeskySolve_EigenLlt(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), kGravity);
+  skelarm::mass_matrix(f.arm, f.ws, f.q);
+  Eigen::LLT<Eigen::MatrixXd> llt(f.arm.dof());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.ws.mass_matrix.data());
+    llt.compute(f.ws.mass_matrix);
+    f.out = f.tau;
+    llt.solveInPlace(f.out);
+    benchmark::DoNotOptimize(f.out.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_ForwardDynamics)->Arg(2)->Arg(4)->Arg(7);
 BENCHMARK(BM_InverseDynamics)->Arg(2)->Arg(4)->Arg(7);
 BENCHMARK(BM_MassMatrix)->Arg(2)->Arg(4)->Arg(7);
+BENCHMARK(BM_InverseDynamicsDerivatives)->Arg(2)->Arg(4)->Arg(7);
+BENCHMARK(BM_CholeskySolve_Engine)->Arg(2)->Arg(4)->Arg(7);
+BENCHMARK(BM_CholeskySolve_EigenLlt)->Arg(2)->Arg(4)->Arg(7);

@@ -21,8 +21,9 @@
 
 #include "engine/model/arm_model.hpp"
 #include "engine/model/dynamics.hpp"
-#include "engine/sim/integrators.hpp"
+#include "engine/model/dynamics_derivatives.hpp"
 #include "engine/model/kinematics.hpp"
+#include "engine/sim/integrators.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "the no-allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"
@@ -194,7 +195,7 @@ TEST_CASE("dynamics allocate nothing once the workspace exists", "[nomalloc]") {
       Eigen::Matrix2Xd jac(2, n), jac_dot(2, n);
       const std::array<skelarm::PointForce, 2> forces{
           skelarm::endpoint_force(arm, {1.0, -2.0}),
-          skelarm::PointForce{0, {0.1, 0.02}, {-0.5, 0.3}}};
+          skelarm::PointForce{.link = 0, .point = {0.1, 0.02}, .force = {-0.5, 0.3}}};
       double energy = 0;
       bool ok = true;
       long allocations = -1;
@@ -225,6 +226,31 @@ TEST_CASE("dynamics allocate nothing once the workspace exists", "[nomalloc]") {
       // The calls really computed something (the forward dynamics of ID(q̈) with the forces).
       REQUIRE(out.isApprox(ddq, 1e-9));
     }
+  }
+}
+
+TEST_CASE("inverse dynamics derivatives allocate nothing", "[nomalloc]") {
+  for (int n : {1, 2, 4, 7}) {
+    const skelarm::ArmModel arm = test_arm(n, false, Eigen::Vector2d(0.0, -9.81));
+    skelarm::DerivativeWorkspace dws(arm);
+    const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -0.4, 0.7);
+    const Eigen::VectorXd dq = Eigen::VectorXd::LinSpaced(n, 1.0, -0.5);
+    const Eigen::VectorXd ddq = Eigen::VectorXd::LinSpaced(n, -2.0, 3.0);
+    Eigen::MatrixXd dtau_dq = Eigen::MatrixXd::Zero(n, n), dtau_dv = Eigen::MatrixXd::Zero(n, n);
+    const std::array<skelarm::PointForce, 1> push{skelarm::endpoint_force(arm, {1.0, -2.0})};
+    long allocations = -1;
+    {
+      NoMallocScope scope;
+      skelarm::inverse_dynamics_derivatives(arm, dws, q, dq, ddq, {}, dtau_dq, dtau_dv);
+      skelarm::inverse_dynamics_derivatives(arm, dws, q, dq, ddq, push, dtau_dq, dtau_dv);
+      keep(dtau_dq);
+      keep(dtau_dv);
+      allocations = scope.allocations();
+    }
+    INFO("n = " << n);
+    REQUIRE(allocations == 0);
+    REQUIRE(dtau_dq.allFinite());
+    REQUIRE(dtau_dv.cwiseAbs().maxCoeff() > 0.0);  // the velocity terms are there
   }
 }
 
