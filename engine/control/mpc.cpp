@@ -3,8 +3,10 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -50,13 +52,17 @@ void validate(const MpcOptions& o, int n) {
 }  // namespace
 
 MpcProblem::MpcProblem(ArmModel model, MpcOptions options)
-    : model_(std::move(model)), options_(std::move(options)), ws_(model_), dws_(model_),
+    : model_(std::move(model)),
+      options_(std::move(options)),
+      ws_(model_),
+      dws_(model_),
       kin_(model_) {
   const int n = model_.dof(), N = options_.horizon;
   validate(options_, n);
   // Constructed in place: copying a never-computed Eigen::LLT reads its uninitialised status.
   llt_.reserve(static_cast<std::size_t>(N));
-  for (int k = 0; k < N; ++k) llt_.emplace_back(n);
+  for (int k = 0; k < N; ++k)
+    llt_.emplace_back(n);
   q_ = Eigen::MatrixXd::Zero(n, N + 1);
   dq_ = Eigen::MatrixXd::Zero(n, N + 1);
   a_ = Eigen::MatrixXd::Zero(n, N);
@@ -65,7 +71,8 @@ MpcProblem::MpcProblem(ArmModel model, MpcOptions options)
   p_ref_ = Eigen::Matrix2Xd::Zero(2, N + 1);
   for (Eigen::VectorXd* v : {&q0_, &dq0_, &lam_q_, &lam_dq_, &g_a_, &w_, &tmp_})
     *v = Eigen::VectorXd::Zero(n);
-  for (Eigen::MatrixXd* m : {&did_dq_, &did_dv_, &da_dq_, &da_dv_}) *m = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::MatrixXd* m : {&did_dq_, &did_dv_, &da_dq_, &da_dv_})
+    *m = Eigen::MatrixXd::Zero(n, n);
   sens_ = Eigen::MatrixXd::Zero(2 * n, n * N);
   sens_next_ = sens_;
   jac_ = Eigen::Matrix2Xd::Zero(2, n);
@@ -92,7 +99,8 @@ bool MpcProblem::rollout(const double* u) {
   bool ok = true;
   for (int k = 0; k < N && ok; ++k) {
     const Eigen::Map<const Eigen::VectorXd> tau(u + k * n, n);
-    // q̈_k = FD(q_k, q̇_k, τ_k); semi-implicit Euler: q̇_{k+1} = q̇_k + Δt q̈_k, q_{k+1} = q_k + Δt q̇_{k+1}
+    // q̈_k = FD(q_k, q̇_k, τ_k); semi-implicit Euler:
+    // q̇_{k+1} = q̇_k + Δt q̈_k, q_{k+1} = q_k + Δt q̇_{k+1}
     bias_and_mass_matrix(model_, ws_, q_.col(k), dq_.col(k));
     auto& llt = llt_[static_cast<std::size_t>(k)];
     llt.compute(ws_.mass_matrix);
@@ -177,7 +185,8 @@ double MpcProblem::cost(const double* u, double* grad) {
     const Eigen::Map<const Eigen::VectorXd> tau(u + k * n, n);
     gk = w_ + 2.0 * o.tau_weight * tau;
     if (k == 0) break;  // the state at k = 0 is given
-    inverse_dynamics_derivatives(model_, dws_, q_.col(k), dq_.col(k), a_.col(k), did_dq_, did_dv_);
+    inverse_dynamics_derivatives(model_, dws_, q_.col(k), dq_.col(k), a_.col(k), {}, did_dq_,
+                                 did_dv_);
     // λ_q = λ_q' − (∂ID/∂q)ᵀ w + stage;  λ_q̇ = Δt λ_q' + λ_q̇' − (∂ID/∂q̇)ᵀ w + stage
     lam_dq_ += dt * lam_q_;
     lam_dq_.noalias() -= did_dv_.transpose() * w_;
@@ -209,7 +218,7 @@ void MpcProblem::limit_constraints(const double* u, double* c, double* grad) {
   sens_.setZero();
   for (int k = 0; k < N; ++k) {
     auto& llt = llt_[static_cast<std::size_t>(k)];
-    inverse_dynamics_derivatives(model_, dws_, q_.col(k), dq_.col(k), a_.col(k), did_dq_,
+    inverse_dynamics_derivatives(model_, dws_, q_.col(k), dq_.col(k), a_.col(k), {}, did_dq_,
                                  did_dv_);
     da_dq_ = -did_dq_;
     llt.solveInPlace(da_dq_);
@@ -237,47 +246,132 @@ void MpcProblem::limit_constraints(const double* u, double* c, double* grad) {
 
 // ---------------------------------------------------------------------------------------------
 
+// The status values are NLopt's result codes, so the mpc_status channel keeps recording them.
+static_assert(static_cast<int>(MpcStatus::success) == NLOPT_SUCCESS);
+static_assert(static_cast<int>(MpcStatus::stopval_reached) == NLOPT_STOPVAL_REACHED);
+static_assert(static_cast<int>(MpcStatus::ftol_reached) == NLOPT_FTOL_REACHED);
+static_assert(static_cast<int>(MpcStatus::xtol_reached) == NLOPT_XTOL_REACHED);
+static_assert(static_cast<int>(MpcStatus::maxeval_reached) == NLOPT_MAXEVAL_REACHED);
+static_assert(static_cast<int>(MpcStatus::maxtime_reached) == NLOPT_MAXTIME_REACHED);
+static_assert(static_cast<int>(MpcStatus::failure) == NLOPT_FAILURE);
+static_assert(static_cast<int>(MpcStatus::invalid_args) == NLOPT_INVALID_ARGS);
+static_assert(static_cast<int>(MpcStatus::out_of_memory) == NLOPT_OUT_OF_MEMORY);
+static_assert(static_cast<int>(MpcStatus::roundoff_limited) == NLOPT_ROUNDOFF_LIMITED);
+static_assert(static_cast<int>(MpcStatus::forced_stop) == NLOPT_FORCED_STOP);
+
 namespace {
 
-struct Callback {
-  MpcProblem* problem;
-  int evaluations{0};
-  bool failed{false};
-  nlopt_opt opt{nullptr};
+// Name and meaning of each status.
+struct StatusText {
+  MpcStatus status;
+  const char* name;
+  const char* message;
 };
+
+constexpr std::array<StatusText, 12> kStatusTexts{{
+    {MpcStatus::not_solved, "not_solved", "no MPC solve has run since the last reset"},
+    {MpcStatus::success, "success", "the optimiser converged"},
+    {MpcStatus::stopval_reached, "stopval_reached", "the cost reached the stop value"},
+    {MpcStatus::ftol_reached, "ftol_reached",
+     "the cost stopped improving (relative tolerance reached)"},
+    {MpcStatus::xtol_reached, "xtol_reached", "the torques stopped changing (tolerance reached)"},
+    {MpcStatus::maxeval_reached, "maxeval_reached",
+     "the evaluation budget (3 x max_iter) ran out; the best point so far is applied"},
+    {MpcStatus::maxtime_reached, "maxtime_reached",
+     "the solve hit its time guard; the best point is applied"},
+    {MpcStatus::failure, "failure",
+     "the optimiser failed; the shifted previous solution is applied"},
+    {MpcStatus::invalid_args, "invalid_args",
+     "the optimiser rejected its arguments; the shifted previous solution is applied"},
+    {MpcStatus::out_of_memory, "out_of_memory",
+     "the optimiser ran out of memory; the shifted previous solution is applied"},
+    {MpcStatus::roundoff_limited, "roundoff_limited",
+     "rounding limited further progress; the point reached is applied"},
+    {MpcStatus::forced_stop, "forced_stop",
+     "the cost or constraints failed; the shifted previous solution is applied"},
+}};
+
+const StatusText* find_status_text(MpcStatus status) {
+  for (const StatusText& t : kStatusTexts)
+    if (t.status == status) return &t;
+  return nullptr;
+}
+
+}  // namespace
+
+const char* to_string(MpcStatus status) {
+  const StatusText* t = find_status_text(status);
+  return t ? t->name : "unknown";
+}
+
+const char* describe(MpcStatus status) {
+  const StatusText* t = find_status_text(status);
+  return t ? t->message : "unknown MPC status";
+}
+
+bool is_usable(MpcStatus status) {
+  return static_cast<int>(status) > 0 || status == MpcStatus::roundoff_limited;
+}
+
+namespace {
+
+// What the NLopt callbacks share with update(). Nothing may cross NLopt's C boundary, so a
+// failure stops the solve and is kept here: a std::exception's message or the non-finite value
+// in `failure`, any other exception in `rethrow` (rethrown once NLopt has returned).
+struct Callback {
+  MpcProblem* problem{nullptr};
+  nlopt_opt opt{nullptr};
+  int evaluations{0};
+  std::string failure{};
+  std::exception_ptr rethrow{};
+  bool failed() const { return !failure.empty() || rethrow; }
+};
+
+void stop_solve(Callback& cb, const char* why) {
+  // An empty what() still has to count as a failure.
+  if (!cb.failed()) cb.failure = *why != '\0' ? why : "an exception with an empty message";
+  nlopt_force_stop(cb.opt);
+}
+
+// Runs `body` for a callback; a thrown exception stops the solve and keeps its cause.
+template <class Body>
+void guarded(Callback& cb, Body&& body) {
+  try {
+    body();
+  } catch (const std::exception& e) {
+    stop_solve(cb, e.what());
+  } catch (...) {  // not a std::exception: kept whole and rethrown after nlopt_optimize
+    cb.rethrow = std::current_exception();
+    nlopt_force_stop(cb.opt);
+  }
+}
 
 double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
   auto* cb = static_cast<Callback*>(data);
   ++cb->evaluations;
-  try {
-    const double J = cb->problem->cost(x, grad);
-    if (!std::isfinite(J) || (grad && !std::all_of(grad, grad + cb->problem->dof() *
-                                                                cb->problem->horizon(),
-                                                   [](double g) { return std::isfinite(g); }))) {
-      cb->failed = true;
-      nlopt_force_stop(cb->opt);
-      return std::numeric_limits<double>::max();
-    }
-    return J;
-  } catch (...) {  // nothing may cross the C boundary; the solve falls back and is counted
-    cb->failed = true;
-    nlopt_force_stop(cb->opt);
-    return std::numeric_limits<double>::max();
-  }
+  double J = std::numeric_limits<double>::max();
+  guarded(*cb, [&] {
+    const double cost = cb->problem->cost(x, grad);
+    const auto nu = static_cast<std::ptrdiff_t>(cb->problem->dof() * cb->problem->horizon());
+    if (!std::isfinite(cost)) return stop_solve(*cb, "the rollout cost is not finite");
+    if (grad && !std::all_of(grad, grad + nu, [](double g) { return std::isfinite(g); }))
+      return stop_solve(*cb, "the cost gradient is not finite");
+    J = cost;
+  });
+  return cb->failed() ? std::numeric_limits<double>::max() : J;
 }
 
 void constraints(unsigned /*m*/, double* result, unsigned /*n*/, const double* x, double* grad,
                  void* data) {
   auto* cb = static_cast<Callback*>(data);
-  try {
-    cb->problem->limit_constraints(x, result, grad);
-  } catch (...) {
-    cb->failed = true;
-    nlopt_force_stop(cb->opt);
-  }
+  guarded(*cb, [&] { cb->problem->limit_constraints(x, result, grad); });
 }
 
 }  // namespace
+
+void JointSpaceMPC::OptimiserDeleter::operator()(nlopt_opt_s* opt) const {
+  nlopt_destroy(opt);
+}
 
 JointSpaceMPC::JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReference> reference,
                              MpcOptions options, std::shared_ptr<const TaskReference> task)
@@ -295,10 +389,10 @@ JointSpaceMPC::JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReferenc
   dq_ref_h_ = Eigen::MatrixXd::Zero(n, N + 1);
   p_ref_h_ = Eigen::Matrix2Xd::Zero(2, N + 1);
   qk_ = dqk_ = ddqk_ = Eigen::VectorXd::Zero(n);
-  nlopt_opt opt = nlopt_create(o.hard_limits ? NLOPT_LD_SLSQP : NLOPT_LD_LBFGS,
-                               static_cast<unsigned>(nu));
-  if (!opt) throw std::runtime_error("mpc: NLopt could not create the optimiser");
-  opt_ = opt;
+  opt_.reset(
+      nlopt_create(o.hard_limits ? NLOPT_LD_SLSQP : NLOPT_LD_LBFGS, static_cast<unsigned>(nu)));
+  if (!opt_) throw std::runtime_error("mpc: NLopt could not create the optimiser");
+  nlopt_opt opt = opt_.get();
   if (o.tau_max.size() != 0) {
     lb_.resize(nu);
     ub_.resize(nu);
@@ -315,8 +409,6 @@ JointSpaceMPC::JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReferenc
   tol_.assign(static_cast<std::size_t>(2 * n * N), 1e-9);
   violation_.assign(tol_.size(), 0.0);
 }
-
-JointSpaceMPC::~JointSpaceMPC() { nlopt_destroy(static_cast<nlopt_opt>(opt_)); }
 
 void JointSpaceMPC::reset(double /*t*/, const RobotState& /*state*/) {
   std::fill(u_.begin(), u_.end(), 0.0);
@@ -346,11 +438,12 @@ void JointSpaceMPC::update(double t, const RobotState& state) {
   problem_.set_problem(state, q_ref_h_, dq_ref_h_, p_ref_h_);
   if (solves_ > 0) shift_solution();
   if (!lb_.empty())
-    for (std::size_t j = 0; j < u_.size(); ++j) u_[j] = std::clamp(u_[j], lb_[j], ub_[j]);
+    for (std::size_t j = 0; j < u_.size(); ++j)
+      u_[j] = std::clamp(u_[j], lb_[j], ub_[j]);
   u_prev_ = u_;
 
-  auto opt = static_cast<nlopt_opt>(opt_);
-  Callback cb{&problem_, 0, false, opt};
+  nlopt_opt opt = opt_.get();
+  Callback cb{.problem = &problem_, .opt = opt};
   nlopt_set_min_objective(opt, objective, &cb);
   if (o.hard_limits) {
     nlopt_remove_inequality_constraints(opt);
@@ -361,12 +454,20 @@ void JointSpaceMPC::update(double t, const RobotState& state) {
   const auto start = std::chrono::steady_clock::now();
   const nlopt_result r = nlopt_optimize(opt, u_.data(), &J);
   const auto stop = std::chrono::steady_clock::now();
+  if (cb.rethrow) std::rethrow_exception(cb.rethrow);
   ++solves_;
   info_ = {};
   info_.solve_time = std::chrono::duration<double>(stop - start).count();
   info_.evaluations = cb.evaluations;
-  info_.result = static_cast<int>(r);
-  const bool usable = !cb.failed && (r > 0 || r == NLOPT_ROUNDOFF_LIMITED) &&
+  record_outcome(static_cast<int>(r), cb.failure);
+}
+
+// Status, fallback, applied cost and (hard_limits) violation of the solve that just ended.
+void JointSpaceMPC::record_outcome(int nlopt_code, const std::string& failure) {
+  const MpcOptions& o = problem_.options();
+  info_.status = static_cast<MpcStatus>(nlopt_code);
+  info_.failure = failure;
+  const bool usable = failure.empty() && is_usable(info_.status) &&
                       std::all_of(u_.begin(), u_.end(), [](double x) { return std::isfinite(x); });
   if (!usable) {
     u_ = u_prev_;
@@ -391,13 +492,23 @@ void JointSpaceMPC::control(double t, const RobotState& state, Eigen::Ref<Eigen:
 
 std::vector<ChannelInfo> JointSpaceMPC::channels() const {
   std::vector<ChannelInfo> c = TrackingController::channels();
-  c.push_back({"mpc_solve_time", 0, "s", "MPC solve wall time", {}});
-  c.push_back({"mpc_evaluations", 0, "1", "MPC cost evaluations", {}});
-  c.push_back({"mpc_status", 0, "1", "NLopt result code", {}});
-  c.push_back({"mpc_fallback", 0, "1", "1 when the shifted previous solution was used", {}});
-  c.push_back({"mpc_cost", 0, "1", "MPC cost of the applied sequence", {}});
+  c.push_back(ChannelInfo{
+      .name = "mpc_solve_time", .width = 0, .unit = "s", .label = "MPC solve wall time"});
+  c.push_back(ChannelInfo{
+      .name = "mpc_evaluations", .width = 0, .unit = "1", .label = "MPC cost evaluations"});
+  c.push_back(
+      ChannelInfo{.name = "mpc_status", .width = 0, .unit = "1", .label = "NLopt result code"});
+  c.push_back(ChannelInfo{.name = "mpc_fallback",
+                          .width = 0,
+                          .unit = "1",
+                          .label = "1 when the shifted previous solution was used"});
+  c.push_back(ChannelInfo{
+      .name = "mpc_cost", .width = 0, .unit = "1", .label = "MPC cost of the applied sequence"});
   if (problem_.options().hard_limits)
-    c.push_back({"mpc_max_violation", 0, "rad", "worst predicted joint-limit violation", {}});
+    c.push_back(ChannelInfo{.name = "mpc_max_violation",
+                            .width = 0,
+                            .unit = "rad",
+                            .label = "worst predicted joint-limit violation"});
   return c;
 }
 
@@ -405,7 +516,7 @@ void JointSpaceMPC::record(StateLog& log, int first_index) const {
   TrackingController::record(log, first_index);
   log.set(first_index + 2, info_.solve_time);
   log.set(first_index + 3, static_cast<double>(info_.evaluations));
-  log.set(first_index + 4, static_cast<double>(info_.result));
+  log.set(first_index + 4, static_cast<double>(static_cast<int>(info_.status)));
   log.set(first_index + 5, info_.fallback ? 1.0 : 0.0);
   log.set(first_index + 6, info_.cost);
   if (problem_.options().hard_limits) log.set(first_index + 7, info_.max_violation);

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/control/controllers.hpp"
@@ -13,21 +14,48 @@
 #include "engine/model/dynamics_derivatives.hpp"
 #include "engine/plan/reference.hpp"
 
+struct nlopt_opt_s;  // NLopt's optimiser (nlopt.h's nlopt_opt is a pointer to it)
+
 namespace skelarm {
+
+/// Outcome of one MPC solve. The values are NLopt's result codes, which the `mpc_status` log
+/// channel records; `not_solved` (0) is the state before the first solve.
+enum class MpcStatus : int {
+  not_solved = 0,       ///< no solve yet since the last reset
+  success = 1,          ///< NLOPT_SUCCESS
+  stopval_reached = 2,  ///< NLOPT_STOPVAL_REACHED
+  ftol_reached = 3,     ///< NLOPT_FTOL_REACHED: the cost stopped improving (the usual end)
+  xtol_reached = 4,     ///< NLOPT_XTOL_REACHED
+  maxeval_reached = 5,  ///< NLOPT_MAXEVAL_REACHED: the 3·max_iter evaluation budget ran out
+  maxtime_reached = 6,  ///< NLOPT_MAXTIME_REACHED: the hang guard stopped the solve
+  failure = -1,         ///< NLOPT_FAILURE
+  invalid_args = -2,    ///< NLOPT_INVALID_ARGS
+  out_of_memory = -3,   ///< NLOPT_OUT_OF_MEMORY
+  roundoff_limited =
+      -4,            ///< NLOPT_ROUNDOFF_LIMITED: usable, the point is as good as rounding allows
+  forced_stop = -5,  ///< NLOPT_FORCED_STOP: the cost or constraints failed (see the message)
+};
+
+/// The status's name ("ftol_reached").
+const char* to_string(MpcStatus status);
+/// One sentence saying what the status means for the applied torques.
+const char* describe(MpcStatus status);
+/// True when the optimiser's point may be applied: a positive status or roundoff_limited.
+bool is_usable(MpcStatus status);
 
 /// Settings of JointSpaceMPC. Weight vectors have one entry per joint (see expand_gain).
 struct MpcOptions {
-  int horizon{6};                  ///< prediction steps N
-  double dt{0.002};                ///< prediction step (s): the simulator's control step
-  Eigen::VectorXd q_weight;        ///< Q_q diagonal (1/rad²)
-  Eigen::VectorXd dq_weight;       ///< Q_q̇ diagonal
-  Eigen::VectorXd terminal_weight; ///< Q_f diagonal on e_q,N
-  double tau_weight{1e-3};         ///< R = tau_weight·I (1/(N·m)²)
-  Eigen::VectorXd tau_max;         ///< symmetric torque bound per joint (N·m); empty = none
-  double limit_weight{0.0};        ///< soft penalty on squared joint-limit violation
-  int max_iter{20};                ///< optimiser budget (see JointSpaceMPC)
-  bool hard_limits{false};         ///< q_min <= q_k <= q_max as constraints (SLSQP)
-  double endpoint_weight{0.0};     ///< Q_p = endpoint_weight·I on p(q_k) − p_r,k (1/m²)
+  int horizon{6};                   ///< prediction steps N
+  double dt{0.002};                 ///< prediction step (s): the simulator's control step
+  Eigen::VectorXd q_weight;         ///< Q_q diagonal (1/rad²)
+  Eigen::VectorXd dq_weight;        ///< Q_q̇ diagonal
+  Eigen::VectorXd terminal_weight;  ///< Q_f diagonal on e_q,N
+  double tau_weight{1e-3};          ///< R = tau_weight·I (1/(N·m)²)
+  Eigen::VectorXd tau_max;          ///< symmetric torque bound per joint (N·m); empty = none
+  double limit_weight{0.0};         ///< soft penalty on squared joint-limit violation
+  int max_iter{20};                 ///< optimiser budget (see JointSpaceMPC)
+  bool hard_limits{false};          ///< q_min <= q_k <= q_max as constraints (SLSQP)
+  double endpoint_weight{0.0};      ///< Q_p = endpoint_weight·I on p(q_k) − p_r,k (1/m²)
 };
 
 /// MpcOptions with the scenario-format defaults for an n-joint arm.
@@ -35,9 +63,10 @@ MpcOptions default_mpc_options(int dof, double dt);
 
 /// Statistics of the last solve.
 struct MpcSolveInfo {
-  double solve_time{0};     ///< wall-clock seconds of the optimisation
-  int evaluations{0};       ///< cost evaluations
-  int result{0};            ///< NLopt result code (nlopt_result)
+  double solve_time{0};                     ///< wall-clock seconds of the optimisation
+  int evaluations{0};                       ///< cost evaluations
+  MpcStatus status{MpcStatus::not_solved};  ///< how the optimiser ended
+  std::string failure;      ///< why the cost or constraints failed (forced_stop); else empty
   bool fallback{false};     ///< the solve failed and the shifted previous solution was used
   double cost{0};           ///< cost of the applied sequence
   double max_violation{0};  ///< hard_limits: worst predicted limit violation (rad)
@@ -81,13 +110,16 @@ class MpcProblem {
   Workspace ws_;
   DerivativeWorkspace dws_;
   Kinematics kin_;
-  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // H(q_k) factorisation per step
-  Eigen::MatrixXd q_, dq_, a_;                      // n×(N+1), n×(N+1), n×N
+  // H(q_k) factorisation per step. Eigen's LLT, not the engine's cholesky_factor: its matrix
+  // solves (the constraint sensitivities) multiply by reciprocal pivots, and switching changes
+  // the hard-limits MPC logs in the last bits (measured on the mpc_hard_limits example).
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;
+  Eigen::MatrixXd q_, dq_, a_;  // n×(N+1), n×(N+1), n×N
   Eigen::MatrixXd q_ref_, dq_ref_;
   Eigen::Matrix2Xd p_ref_;
   Eigen::VectorXd q0_, dq0_, lam_q_, lam_dq_, g_a_, w_, tmp_;
   Eigen::MatrixXd did_dq_, did_dv_, da_dq_, da_dv_;  // n×n
-  Eigen::MatrixXd sens_, sens_next_;                  // 2n×nN forward sensitivities
+  Eigen::MatrixXd sens_, sens_next_;                 // 2n×nN forward sensitivities
   Eigen::Matrix2Xd jac_;
   std::vector<double> last_u_;
 };
@@ -99,12 +131,12 @@ class MpcProblem {
 class JointSpaceMPC final : public TrackingController {
  public:
   /// `task` is needed only when endpoint_weight > 0.
-  JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReference> reference,
-                MpcOptions options, std::shared_ptr<const TaskReference> task = nullptr);
-  ~JointSpaceMPC() override;
+  JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReference> reference, MpcOptions options,
+                std::shared_ptr<const TaskReference> task = nullptr);
   JointSpaceMPC(const JointSpaceMPC&) = delete;
   JointSpaceMPC& operator=(const JointSpaceMPC&) = delete;
 
+  /// "JointSpaceMPC".
   std::string name() const override { return "JointSpaceMPC"; }
   void reset(double t, const RobotState& state) override;
   void update(double t, const RobotState& state) override;
@@ -121,10 +153,15 @@ class JointSpaceMPC final : public TrackingController {
   const std::vector<double>& solution() const { return u_; }
 
  private:
+  /// Frees the NLopt optimiser.
+  struct OptimiserDeleter {
+    void operator()(nlopt_opt_s* opt) const;
+  };
   void shift_solution();
+  void record_outcome(int nlopt_code, const std::string& failure);
   MpcProblem problem_;
   std::shared_ptr<const TaskReference> task_;
-  void* opt_{nullptr};  // nlopt_opt
+  std::unique_ptr<nlopt_opt_s, OptimiserDeleter> opt_;
   std::vector<double> u_, u_prev_, lb_, ub_, tol_, violation_;
   Eigen::MatrixXd q_ref_h_, dq_ref_h_;
   Eigen::Matrix2Xd p_ref_h_;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/model/arm_model.hpp"
@@ -13,11 +14,11 @@ namespace skelarm {
 
 /// Description of one channel. width 0 = scalar channel (shape (N,)), k >= 1 = vector (N, k).
 struct ChannelInfo {
-  std::string name;
-  int width{0};
-  std::string unit;
-  std::string label;
-  std::vector<std::string> columns;
+  std::string name{};                  ///< unique within a log; not "time" or "__meta__"
+  int width{0};                        ///< 0 = scalar, k = k values per frame
+  std::string unit{};                  ///< SI unit ("rad", "N*m", "1")
+  std::string label{};                 ///< what the channel shows, for plots
+  std::vector<std::string> columns{};  ///< one name per value (empty = none)
   bool operator==(const ChannelInfo&) const = default;
 };
 
@@ -72,7 +73,17 @@ class StateLog {
   /// Top-level metadata tables/keys this program does not interpret (preserved on load/save).
   MetaValue unknown;
 
+  /// Everything equal (time, channels, values, metadata), wall-clock channels included.
   bool operator==(const StateLog& other) const;
+  /// As ==, but the values of timing channels are not compared: what a determinism check
+  /// (the same run twice) expects to be bit-identical.
+  bool equal_except_timing(const StateLog& other) const;
+
+  /// True for a channel that records wall-clock time (mpc_solve_time): its values differ from
+  /// run to run, so determinism comparisons leave them out.
+  static bool is_timing_channel(std::string_view name);
+  /// The names of the timing channels.
+  static const std::vector<std::string>& timing_channels();
 
  private:
   std::vector<double> time_;

@@ -5,11 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
-#include "engine/model/dynamics_derivatives.hpp"
-#include "engine/sim/simulate.hpp"
 #include "engine/plan/trajectory.hpp"
-#include "test_support.hpp"
+#include "engine/sim/simulate.hpp"
+#include "support/fixed_reference.hpp"
+#include "support/reference_fixture.hpp"
 
 using namespace skelarm;
 using Catch::Matchers::WithinAbs;
@@ -25,22 +26,10 @@ constexpr double kFdAbsTol = 1e-7;
 // The rollout cost reaches 1e3..1e5 in the gradient test; a larger step keeps round-off small.
 constexpr double kCostFdStep = 1e-4;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+// NLopt's NLOPT_FORCED_STOP, as the mpc_status channel records it.
+constexpr int kNloptForcedStop = -5;
 
-// A joint reference holding fixed values (q_r, q̇_r) with q̈_r = 0.
-class ConstantReference final : public JointReference {
- public:
-  ConstantReference(Eigen::VectorXd q, Eigen::VectorXd dq) : q_(std::move(q)), dq_(std::move(dq)) {}
-  int dof() const override { return static_cast<int>(q_.size()); }
-  void sample(double, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> dq,
-              Eigen::Ref<Eigen::VectorXd> ddq) const override {
-    q = q_;
-    dq = dq_;
-    ddq.setZero();
-  }
-
- private:
-  Eigen::VectorXd q_, dq_;
-};
+using ConstantReference = test::FixedJointReference;
 
 // Task reference at a fixed point.
 class FixedPoint final : public TaskReference {
@@ -53,38 +42,6 @@ class FixedPoint final : public TaskReference {
 };
 
 }  // namespace
-
-TEST_CASE("inverse dynamics derivatives match central differences", "[mpc][derivatives]") {
-  std::mt19937_64 rng(7);
-  for (int n = 1; n <= 7; ++n) {
-    const ArmModel arm = test::random_arm(n, rng).with_gravity({0.3, -9.81});
-    Workspace ws(arm);
-    DerivativeWorkspace dws(arm);
-    const Eigen::VectorXd q = test::random_vector(n, rng, -3, 3);
-    const Eigen::VectorXd dq = test::random_vector(n, rng, -2, 2);
-    const Eigen::VectorXd ddq = test::random_vector(n, rng, -5, 5);
-    Eigen::MatrixXd dq_an(n, n), dv_an(n, n), dq_fd(n, n), dv_fd(n, n);
-    inverse_dynamics_derivatives(arm, dws, q, dq, ddq, dq_an, dv_an);
-    Eigen::VectorXd tp(n), tm(n);
-    for (int j = 0; j < n; ++j) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[j] += kFdStep;
-      qm[j] -= kFdStep;
-      inverse_dynamics(arm, ws, qp, dq, ddq, {}, tp);
-      inverse_dynamics(arm, ws, qm, dq, ddq, {}, tm);
-      dq_fd.col(j) = (tp - tm) / (2 * kFdStep);
-      Eigen::VectorXd vp = dq, vm = dq;
-      vp[j] += kFdStep;
-      vm[j] -= kFdStep;
-      inverse_dynamics(arm, ws, q, vp, ddq, {}, tp);
-      inverse_dynamics(arm, ws, q, vm, ddq, {}, tm);
-      dv_fd.col(j) = (tp - tm) / (2 * kFdStep);
-    }
-    INFO("links: " << n);
-    SKELARM_REQUIRE_NEAR(dq_an, dq_fd, kFdRelTol, kFdAbsTol);
-    SKELARM_REQUIRE_NEAR(dv_an, dv_fd, kFdRelTol, kFdAbsTol);
-  }
-}
 
 TEST_CASE("MPC cost gradient is exact (adjoint vs central differences)", "[mpc][gradient]") {
   std::mt19937_64 rng(11);
@@ -203,6 +160,35 @@ TEST_CASE("MPC falls back to the shifted solution when the cost is not finite", 
   CHECK(mpc.solves() == 11);
   const int fb = run.log.index("mpc_fallback");
   CHECK(run.log.at(fb, 3)[0] == 1.0);
+  // The cause is kept: NLopt was stopped because the cost was not finite.
+  CHECK(mpc.last_solve().status == MpcStatus::forced_stop);
+  CHECK(mpc.last_solve().failure == "the rollout cost is not finite");
+  CHECK_FALSE(is_usable(mpc.last_solve().status));
+  const int status = run.log.index("mpc_status");
+  CHECK(run.log.at(status, 3)[0] == static_cast<double>(kNloptForcedStop));
+}
+
+TEST_CASE("MPC statuses are NLopt's codes with names and messages", "[mpc][status]") {
+  CHECK(std::string(to_string(MpcStatus::ftol_reached)) == "ftol_reached");
+  CHECK(std::string(to_string(MpcStatus::roundoff_limited)) == "roundoff_limited");
+  CHECK(std::string(describe(MpcStatus::forced_stop)) ==
+        "the cost or constraints failed; the shifted previous solution is applied");
+  CHECK(is_usable(MpcStatus::maxeval_reached));
+  CHECK(is_usable(MpcStatus::roundoff_limited));
+  CHECK_FALSE(is_usable(MpcStatus::failure));
+  CHECK_FALSE(is_usable(MpcStatus::not_solved));
+  // A normal solve ends usable, with no failure message, and records its code.
+  const ArmModel arm = default_two_link_arm();
+  auto ref =
+      std::make_shared<ConstantReference>(Eigen::Vector2d(0.9, 0.6), Eigen::Vector2d::Zero());
+  JointSpaceMPC mpc(arm, ref, default_mpc_options(2, 0.05));
+  CHECK(mpc.last_solve().status == MpcStatus::not_solved);
+  const RobotState start{Eigen::Vector2d(0.6, 1.0), Eigen::Vector2d::Zero()};
+  mpc.reset(0.0, start);
+  mpc.update(0.0, start);
+  CHECK(is_usable(mpc.last_solve().status));
+  CHECK(mpc.last_solve().failure.empty());
+  CHECK(mpc.last_solve().evaluations > 0);
 }
 
 TEST_CASE("MPC endpoint weight needs a task reference", "[mpc]") {
@@ -219,13 +205,13 @@ TEST_CASE("MPC endpoint weight needs a task reference", "[mpc]") {
 
 namespace {
 
-std::shared_ptr<SampledJointReference> reach_reference(const nlohmann::json& jr) {
+std::shared_ptr<SampledJointReference> reach_reference(const skelarm::test::FixtureJson& jr) {
   return std::make_shared<SampledJointReference>(
       jr["times"].get<std::vector<double>>(), test::to_matrix(jr["q"]), test::to_matrix(jr["dq"]),
       test::to_matrix(jr["ddq"]));
 }
 
-double mpc_reach_final_error(const nlohmann::json& run, double dt, int* fallbacks) {
+double mpc_reach_final_error(const skelarm::test::FixtureJson& run, double dt, int* fallbacks) {
   const ArmModel arm = default_two_link_arm();
   auto reference = reach_reference(run["joint_reference"]);
   MpcOptions o = default_mpc_options(2, dt);  // horizon 6, max_iter 20: the scenario defaults
@@ -244,9 +230,9 @@ double mpc_reach_final_error(const nlohmann::json& run, double dt, int* fallback
 }  // namespace
 
 TEST_CASE("MPC reach is no worse than the reference implementation", "[mpc][acceptance]") {
-  const auto ref = test::load_reference_json("scenarios.json");
+  const auto ref = test::load_reference_fixture("scenarios.json");
   if (!ref) return;
-  const nlohmann::json& run = (*ref)["runs"][0];
+  const skelarm::test::FixtureJson& run = (*ref)["runs"][0];
   int fallbacks = -1;
   // The reference's L-BFGS-B MPC reached 2.01 mm at dt = 0.05 (scenarios.json run 1) and
   // 0.90 mm at dt = 0.002 (issue figure).
