@@ -37,7 +37,7 @@ function(skelarm_test_suite name)
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endfunction()
 
-skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim LIBS skelarm::engine)
+skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim support LIBS skelarm::engine)
 if(NOT SKELARM_ENGINE_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   skelarm_test_suite(io FOLDERS engine/io LIBS skelarm::io nlohmann_json::nlohmann_json)

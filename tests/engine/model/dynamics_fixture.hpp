@@ -2,11 +2,10 @@
 // The robots of ../shared/reference/dynamics.json as ArmModels, shared by the kinematics and
 // dynamics conformance tests.
 
-#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "engine/model/arm_model.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 namespace skelarm::test {
 
@@ -15,7 +14,7 @@ constexpr double kConformanceRel = 1e-12;
 constexpr double kConformanceAbs = 1e-12;
 
 /// The reference gravity of the `*_gravity` entries.
-inline Eigen::Vector2d reference_gravity(const nlohmann::json& reference) {
+inline Eigen::Vector2d reference_gravity(const skelarm::test::FixtureJson& reference) {
   const auto& g = reference.at("meta").at("gravity_vector_for_gravity_entries");
   return {g[0].get<double>(), g[1].get<double>()};
 }

@@ -14,7 +14,7 @@
 
 #include "dynamics_fixture.hpp"
 #include "engine/model/kinematics.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 using Catch::Matchers::Message;
 using Catch::Matchers::WithinAbs;
@@ -106,7 +106,7 @@ ArmModel arm_with_massless_tip() {
 }  // namespace
 
 TEST_CASE("dynamics matches the reference implementation", "[dynamics][conformance]") {
-  const auto ref = skelarm::test::load_reference_json("dynamics.json");
+  const auto ref = skelarm::test::load_reference_fixture("dynamics.json");
   if (!ref) return;
   const Eigen::Vector2d g = skelarm::test::reference_gravity(*ref);
   for (const auto& robot : ref->at("robots")) {

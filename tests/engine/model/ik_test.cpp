@@ -11,7 +11,7 @@
 #include <string>
 
 #include "engine/model/kinematics.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 namespace skelarm {
 namespace {
@@ -105,7 +105,7 @@ std::vector<IkMethod> methods_for(int dof) {
 }  // namespace
 
 TEST_CASE("IK reproduces the reference implementation's results", "[ik][conformance]") {
-  const auto fixture = test::load_reference_json("ik.json");
+  const auto fixture = test::load_reference_fixture("ik.json");
   if (!fixture) return;
   int strict = 0, loose = 0;
   for (const auto& robot : fixture->at("robots")) {

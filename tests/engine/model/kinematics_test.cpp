@@ -9,7 +9,7 @@
 #include <random>
 
 #include "dynamics_fixture.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 using Catch::Matchers::WithinAbs;
 using skelarm::ArmModel;
@@ -44,7 +44,7 @@ Eigen::Matrix2Xd jacobian_at(const ArmModel& arm, const Eigen::VectorXd& q) {
 }  // namespace
 
 TEST_CASE("kinematics matches the reference implementation", "[kinematics][conformance]") {
-  const auto ref = skelarm::test::load_reference_json("dynamics.json");
+  const auto ref = skelarm::test::load_reference_fixture("dynamics.json");
   if (!ref) return;
   for (const auto& robot : ref->at("robots")) {
     const ArmModel arm = skelarm::test::arm_from_reference_params(robot.at("params"));

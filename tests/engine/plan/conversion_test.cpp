@@ -10,7 +10,7 @@
 
 #include "engine/model/kinematics.hpp"
 #include "engine/plan/trajectory.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 namespace skelarm {
 namespace {
@@ -71,7 +71,7 @@ double max_joint_step(const Eigen::MatrixXd& q) {
   return step;
 }
 
-std::vector<double> to_times(const nlohmann::json& j) {
+std::vector<double> to_times(const skelarm::test::FixtureJson& j) {
   return j.get<std::vector<double>>();
 }
 
@@ -91,11 +91,11 @@ TEST_CASE("Sample times are numpy.linspace(0, T, round(T/dt) + 1)", "[conversion
   REQUIRE(reference_sample_times(1.0, 0.3).size() == 4);
 }
 
-TEST_CASE("IK joint reference reproduces reach.toml's reference", "[conversion][conformance]") {
-  const auto fixture = test::load_reference_json("scenarios.json");
+TEST_CASE("IK joint reference reproduces the reach scenario's reference",
+          "[conversion][conformance]") {
+  const auto fixture = test::load_reference_fixture("scenarios.json");
   if (!fixture) return;
-  const auto& run = fixture->at("runs").at(0);
-  REQUIRE(run.at("name").get<std::string>() == "example:reach.toml");
+  const auto& run = test::example_run(*fixture, "reach");
   const auto& resolved = run.at("resolved");
   const ArmModel model = test::arm_from_reference_params(resolved.at("robot"));
   const Eigen::VectorXd q_start = test::to_vector(resolved.at("initial_q"));

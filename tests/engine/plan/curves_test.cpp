@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "test_support.hpp"
+#include "support/common.hpp"
 
 namespace skelarm {
 namespace {

@@ -13,7 +13,7 @@
 #include "engine/model/kinematics.hpp"
 #include "engine/plan/spline.hpp"
 #include "engine/plan/trajectory.hpp"
-#include "test_support.hpp"
+#include "support/common.hpp"
 
 namespace skelarm {
 namespace {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 namespace skelarm {
 namespace {
@@ -187,7 +187,7 @@ TEST_CASE("numpy_gradient rejects too few samples and bad times", "[reference]")
 // gradient(dq, times) by numpy 1.24.2.
 TEST_CASE("numpy_gradient reproduces numpy on the reference joint references",
           "[reference][conformance]") {
-  const auto fixture = test::load_reference_json("scenarios.json");
+  const auto fixture = test::load_reference_fixture("scenarios.json");
   if (!fixture) return;
   for (const auto& run : (*fixture)["runs"]) {
     const auto& ref = run["joint_reference"];

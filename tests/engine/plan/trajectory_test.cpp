@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 namespace skelarm {
 namespace {
@@ -84,7 +84,7 @@ TEST_CASE("evaluate_schedule rejects a non-positive duration", "[trajectory]") {
 
 TEST_CASE("point-to-point schedules reproduce the reference implementation",
           "[trajectory][conformance]") {
-  const auto fixture = test::load_reference_json("trajectory.json");
+  const auto fixture = test::load_reference_fixture("trajectory.json");
   if (!fixture) return;
   int checked = 0;
   for (const auto& c : (*fixture)["cases"]) {

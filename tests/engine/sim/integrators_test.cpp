@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/model/kinematics.hpp"
-#include "test_support.hpp"
+#include "support/common.hpp"
 
 using Catch::Matchers::Message;
 using Catch::Matchers::WithinAbs;
