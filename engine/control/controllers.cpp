@@ -37,8 +37,16 @@ TrackingController::TrackingController(std::shared_ptr<const JointReference> ref
 
 std::vector<ChannelInfo> TrackingController::channels() const {
   const int n = static_cast<int>(q_ref_.size());
-  return {ChannelInfo{"q_ref", n, "rad", "joint reference", joint_columns(n)},
-          ChannelInfo{"error", n, "rad", "joint tracking error q_ref - q", joint_columns(n)}};
+  return {ChannelInfo{.name = "q_ref",
+                      .width = n,
+                      .unit = "rad",
+                      .label = "joint reference",
+                      .columns = joint_columns(n)},
+          ChannelInfo{.name = "error",
+                      .width = n,
+                      .unit = "rad",
+                      .label = "joint tracking error q_ref - q",
+                      .columns = joint_columns(n)}};
 }
 
 void TrackingController::record(StateLog& log, int first_index) const {

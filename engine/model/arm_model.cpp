@@ -20,7 +20,8 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
     : base_length_(base_length), links_(std::move(links)), gravity_(gravity) {
   if (links_.empty()) throw std::invalid_argument("arm: at least one link is required, got 0");
   if (!std::isfinite(base_length_))
-    throw std::invalid_argument("arm: base_length must be finite, got " + format_number(base_length_));
+    throw std::invalid_argument("arm: base_length must be finite, got " +
+                                format_number(base_length_));
   if (!gravity_.allFinite()) throw std::invalid_argument("arm: gravity must be finite");
   q_min_.resize(dof());
   q_max_.resize(dof());
@@ -36,8 +37,8 @@ ArmModel::ArmModel(double base_length, std::vector<Link> links, const Eigen::Vec
     require(!std::isnan(l.q_max), i, "q_max", l.q_max, "a number");
     if (!(l.q_min <= l.q_max))
       throw std::invalid_argument("link " + std::to_string(i + 1) +
-                                  ": limits must satisfy min <= max, got [" + format_number(l.q_min) + ", " +
-                                  format_number(l.q_max) + "]");
+                                  ": limits must satisfy min <= max, got [" +
+                                  format_number(l.q_min) + ", " + format_number(l.q_max) + "]");
     q_min_[i] = l.q_min;
     q_max_[i] = l.q_max;
   }
@@ -87,7 +88,8 @@ std::string to_string(const ArmModel& model) {
 }
 
 ArmModel default_two_link_arm() {
-  return ArmModel(0.0, {Link{1.0, 1.0, 0.1, {0.5, 0.0}}, Link{0.8, 0.8, 0.05, {0.4, 0.0}}});
+  return ArmModel(0.0, {Link{.length = 1.0, .mass = 1.0, .inertia = 0.1, .com = {0.5, 0.0}},
+                        Link{.length = 0.8, .mass = 0.8, .inertia = 0.05, .com = {0.4, 0.0}}});
 }
 
 void check_size(const char* what, Eigen::Index got, int expected) {

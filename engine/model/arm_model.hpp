@@ -10,12 +10,13 @@ namespace skelarm {
 
 /// One movable link, base to tip. SI units, angles in radians.
 struct Link {
-  double length{1.0};                         ///< m, > 0
-  double mass{1.0};                           ///< kg, >= 0
-  double inertia{0.0};                        ///< kg·m² about the COM, >= 0
-  Eigen::Vector2d com{Eigen::Vector2d::Zero()};  ///< COM offset from the link's joint, link frame (m)
-  double q_min{-std::numbers::pi};            ///< joint lower limit (rad)
-  double q_max{std::numbers::pi};             ///< joint upper limit (rad)
+  double length{1.0};   ///< m, > 0
+  double mass{1.0};     ///< kg, >= 0
+  double inertia{0.0};  ///< kg·m² about the COM, >= 0
+  Eigen::Vector2d com{
+      Eigen::Vector2d::Zero()};     ///< COM offset from the link's joint, link frame (m)
+  double q_min{-std::numbers::pi};  ///< joint lower limit (rad)
+  double q_max{std::numbers::pi};   ///< joint upper limit (rad)
 
   bool operator==(const Link&) const = default;
 };
@@ -57,7 +58,7 @@ class ArmModel {
 /// Full-precision description, for test failure messages.
 std::string to_string(const ArmModel& model);
 
-/// The 2-link arm of the reference implementation's `simple_robot.toml` / `reach.toml`.
+/// The 2-link arm of the reference implementation's `simple_robot` and `reach` scenarios.
 ArmModel default_two_link_arm();
 
 /// Throws std::invalid_argument("<what> has <got> values but the arm has <n> joints") on mismatch.

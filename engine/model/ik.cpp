@@ -148,25 +148,85 @@ IkSolver::IkSolver(const ArmModel& model)
   result_.q = Eigen::VectorXd::Zero(model_.dof());
 }
 
-const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
-                                const IkOptions& options) {
-  const int n = model_.dof();
+namespace {
+
+// Throws std::invalid_argument for a seed or target the solve cannot start from.
+void check_solve_inputs(int n, const Eigen::Vector2d& target, const VecRef& q0,
+                        const IkOptions& options) {
   check_size("q0", q0.size(), n);
   if (!q0.allFinite()) throw std::invalid_argument("IK: q0 must be finite");
   if (!target.allFinite())
-    throw std::invalid_argument("IK: target must be finite, got (" + format_number(target.x()) + ", " +
-                                format_number(target.y()) + ")");
+    throw std::invalid_argument("IK: target must be finite, got (" + format_number(target.x()) +
+                                ", " + format_number(target.y()) + ")");
   validate(options);
   if (options.method == IkMethod::nr && n != 2)
     throw std::invalid_argument("IK method nr needs a square Jacobian (2 joints) but the arm has " +
                                 std::to_string(n) + " joints");
+}
 
+}  // namespace
+
+bool IkSolver::compute_step(const Eigen::Vector2d& e, const IkOptions& options) {
+  const Eigen::Matrix2Xd& jac = jacobian_;
+  switch (options.method) {
+    case IkMethod::nr: {
+      // Δq = J⁻¹ e
+      Eigen::Matrix2d a = jac.leftCols<2>();
+      Eigen::Vector2d x = e;
+      const bool regular = lu_solve_in_place(a, x);
+      step_ = x;
+      return regular;
+    }
+    case IkMethod::pseudoinverse:
+    case IkMethod::sr_inverse: {
+      // Δq = Jᵀ (JJᵀ + μI)⁻¹ e, μ = 0 for the plain pseudoinverse
+      Eigen::Matrix2d a;
+      a.noalias() = jac * jac.transpose();
+      if (options.method == IkMethod::sr_inverse) a.diagonal().array() += options.damping;
+      Eigen::Vector2d x = e;
+      const bool regular = lu_solve_in_place(a, x);
+      step_.noalias() = jac.transpose() * x;
+      return regular;
+    }
+    case IkMethod::lm:
+    case IkMethod::lm_sugihara: {
+      // Δq = (JᵀJ + λI)⁻¹ Jᵀe, λ = damping (+ ½ eᵀe for Sugihara)
+      const double lambda = options.method == IkMethod::lm_sugihara
+                                ? 0.5 * e.dot(e) + options.damping
+                                : options.damping;
+      normal_.noalias() = jac.transpose() * jac;
+      normal_.diagonal().array() += lambda;
+      step_.noalias() = jac.transpose() * e;
+      return lu_solve_in_place(normal_, step_);
+    }
+  }
+  return true;
+}
+
+double IkSolver::take_clipped_step(const IkOptions& options) {
   const Eigen::VectorXd& q_min = model_.q_min();
   const Eigen::VectorXd& q_max = model_.q_max();
   IkResult& r = result_;
   Eigen::VectorXd& q = r.q;
+  // q' = clip(q + s·Δq)
+  for (int i = 0; i < model_.dof(); ++i) {
+    const double unclipped = q[i] + options.step_scale * step_[i];
+    const double clipped = std::min(std::max(unclipped, q_min[i]), q_max[i]);
+    r.joint_limits_hit = r.joint_limits_hit || clipped != unclipped;
+    q_next_[i] = clipped;
+  }
+  const double moved = (q_next_ - q).norm();
+  q = q_next_;
+  return moved;
+}
+
+const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
+                                const IkOptions& options) {
+  check_solve_inputs(model_.dof(), target, q0, options);
+  IkResult& r = result_;
+  Eigen::VectorXd& q = r.q;
   // q0 may alias r.q: the clip is coefficient-wise, so reading and writing in place is safe.
-  q = q0.cwiseMax(q_min).cwiseMin(q_max);
+  q = q0.cwiseMax(model_.q_min()).cwiseMin(model_.q_max());
   r.iterations = 0;
   r.status = IkStatus::max_iterations;
   r.joint_limits_hit = false;
@@ -180,57 +240,11 @@ const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
       break;
     }
     endpoint_jacobian(kin_, jacobian_);
-    const Eigen::Matrix2Xd& jac = jacobian_;
-
-    bool regular = true;
-    switch (options.method) {
-      case IkMethod::nr: {
-        // Δq = J⁻¹ e
-        Eigen::Matrix2d a = jac.leftCols<2>();
-        Eigen::Vector2d x = e;
-        regular = lu_solve_in_place(a, x);
-        step_ = x;
-        break;
-      }
-      case IkMethod::pseudoinverse:
-      case IkMethod::sr_inverse: {
-        // Δq = Jᵀ (JJᵀ + μI)⁻¹ e, μ = 0 for the plain pseudoinverse
-        Eigen::Matrix2d a;
-        a.noalias() = jac * jac.transpose();
-        if (options.method == IkMethod::sr_inverse) a.diagonal().array() += options.damping;
-        Eigen::Vector2d x = e;
-        regular = lu_solve_in_place(a, x);
-        step_.noalias() = jac.transpose() * x;
-        break;
-      }
-      case IkMethod::lm:
-      case IkMethod::lm_sugihara: {
-        // Δq = (JᵀJ + λI)⁻¹ Jᵀe, λ = damping (+ ½ eᵀe for Sugihara)
-        const double lambda = options.method == IkMethod::lm_sugihara
-                                  ? 0.5 * e.dot(e) + options.damping
-                                  : options.damping;
-        normal_.noalias() = jac.transpose() * jac;
-        normal_.diagonal().array() += lambda;
-        step_.noalias() = jac.transpose() * e;
-        regular = lu_solve_in_place(normal_, step_);
-        break;
-      }
-    }
-    if (!regular) {
+    if (!compute_step(e, options)) {
       r.status = IkStatus::singular;
       break;
     }
-
-    // q' = clip(q + s·Δq)
-    for (int i = 0; i < n; ++i) {
-      const double unclipped = q[i] + options.step_scale * step_[i];
-      const double clipped = std::min(std::max(unclipped, q_min[i]), q_max[i]);
-      r.joint_limits_hit = r.joint_limits_hit || clipped != unclipped;
-      q_next_[i] = clipped;
-    }
-    const double moved = (q_next_ - q).norm();
-    q = q_next_;
-    if (moved <= options.step_tolerance) {
+    if (take_clipped_step(options) <= options.step_tolerance) {
       r.status = IkStatus::stalled;
       break;
     }

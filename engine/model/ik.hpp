@@ -89,6 +89,12 @@ class IkSolver {
   const ArmModel& model() const { return model_; }
 
  private:
+  // Δq for the error e into step_, from the Jacobian in jacobian_; false when the method's
+  // linear system has an exactly zero pivot.
+  bool compute_step(const Eigen::Vector2d& e, const IkOptions& options);
+  // result_.q = clip(q + step_scale·Δq), noting clipped joints; returns |q' − q|.
+  double take_clipped_step(const IkOptions& options);
+
   ArmModel model_;
   Kinematics kin_;
   Eigen::Matrix2Xd jacobian_;  // 2×n

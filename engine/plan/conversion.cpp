@@ -36,7 +36,8 @@ std::vector<double> sample_times(const char* function, double duration, double s
     throw std::invalid_argument(std::string(function) + ": duration / sample_dt must round to 1.." +
                                 std::to_string(static_cast<long>(kMaxIntervals)) +
                                 " intervals, got " + format_number(intervals) + " (duration " +
-                                format_number(duration) + " s, sample_dt " + format_number(sample_dt) + " s)");
+                                format_number(duration) + " s, sample_dt " +
+                                format_number(sample_dt) + " s)");
   // numpy.linspace: y = arange(num)·step + start, then y[-1] = stop.
   const auto steps = static_cast<std::size_t>(intervals);
   const double step = duration / intervals;
@@ -74,8 +75,9 @@ IkJointReference ik_joint_reference(const ArmModel& model, const TaskReference& 
     if (r.status != IkStatus::converged) ++health.not_converged;
     health.max_residual = std::max(health.max_residual, r.residual_norm);
   }
-  return IkJointReference{SampledJointReference::from_positions(std::move(times), std::move(q)),
-                          health};
+  return IkJointReference{
+      .reference = SampledJointReference::from_positions(std::move(times), std::move(q)),
+      .health = health};
 }
 
 SampledJointReference resolved_rate_joint_reference(const ArmModel& model,

@@ -12,19 +12,6 @@
 namespace skelarm {
 namespace {
 
-// Times must be finite and strictly increasing; `who` prefixes the message.
-void check_times(const char* who, const std::vector<double>& times) {
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    if (!std::isfinite(times[i]))
-      throw std::invalid_argument(std::string(who) + ": times must be finite, got times[" +
-                                  std::to_string(i) + "] = " + format_number(times[i]));
-    if (i > 0 && !(times[i] > times[i - 1]))
-      throw std::invalid_argument(std::string(who) + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + format_number(times[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + format_number(times[i - 1]));
-  }
-}
-
 // One sampled channel: `rows` samples for the `times`, `cols` components like the first channel.
 void check_channel(const char* who, const char* name, const std::vector<double>& times,
                    Eigen::Index rows, Eigen::Index cols, Eigen::Index expected_cols) {
@@ -44,7 +31,7 @@ void check_signal_set(const char* who, const char* position_name, const std::vec
                       const char* velocity_name, const char* acceleration_name) {
   if (times.empty())
     throw std::invalid_argument(std::string(who) + ": at least one sample is required, got 0");
-  check_times(who, times);
+  check_sample_times(who, times);
   if (p.cols() < 1)
     throw std::invalid_argument(std::string(who) + ": " + position_name +
                                 " must have at least one component, got 0");
@@ -54,6 +41,19 @@ void check_signal_set(const char* who, const char* position_name, const std::vec
 }
 
 }  // namespace
+
+void check_sample_times(const char* who, const std::vector<double>& times) {
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i]))
+      throw std::invalid_argument(std::string(who) + ": times must be finite, got times[" +
+                                  std::to_string(i) + "] = " + format_number(times[i]));
+    if (i > 0 && !(times[i] > times[i - 1]))
+      throw std::invalid_argument(std::string(who) + ": times must increase strictly, got times[" +
+                                  std::to_string(i) + "] = " + format_number(times[i]) +
+                                  " after times[" + std::to_string(i - 1) +
+                                  "] = " + format_number(times[i - 1]));
+  }
+}
 
 void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::MatrixXd& f = samples.values;
@@ -106,7 +106,7 @@ Eigen::MatrixXd numpy_gradient(const Eigen::MatrixXd& values, const std::vector<
     throw std::invalid_argument(
         "numpy_gradient: at least 2 samples are required for first-order edges, got " +
         std::to_string(n));
-  check_times("numpy_gradient", times);
+  check_sample_times("numpy_gradient", times);
 
   std::vector<double> dx(static_cast<std::size_t>(n - 1));
   for (std::size_t i = 0; i + 1 < times.size(); ++i)
@@ -141,9 +141,9 @@ Eigen::MatrixXd numpy_gradient(const Eigen::MatrixXd& values, const std::vector<
 SampledJointReference::SampledJointReference(std::vector<double> times, Eigen::MatrixXd q,
                                              Eigen::MatrixXd dq, Eigen::MatrixXd ddq) {
   check_signal_set("SampledJointReference", "q", times, q, dq, ddq, "dq", "ddq");
-  q_ = SampledSignal{times, std::move(q)};
-  dq_ = SampledSignal{times, std::move(dq)};
-  ddq_ = SampledSignal{std::move(times), std::move(ddq)};
+  q_ = SampledSignal{.times = times, .values = std::move(q)};
+  dq_ = SampledSignal{.times = times, .values = std::move(dq)};
+  ddq_ = SampledSignal{.times = std::move(times), .values = std::move(ddq)};
 }
 
 SampledJointReference SampledJointReference::from_positions(std::vector<double> times,
@@ -164,9 +164,9 @@ void SampledJointReference::sample(double t, Eigen::Ref<Eigen::VectorXd> q,
 SampledTaskReference::SampledTaskReference(std::vector<double> times, Eigen::MatrixX2d p,
                                            Eigen::MatrixX2d dp, Eigen::MatrixX2d ddp) {
   check_signal_set("SampledTaskReference", "p", times, p, dp, ddp, "dp", "ddp");
-  p_ = SampledSignal{times, std::move(p)};
-  dp_ = SampledSignal{times, std::move(dp)};
-  ddp_ = SampledSignal{std::move(times), std::move(ddp)};
+  p_ = SampledSignal{.times = times, .values = std::move(p)};
+  dp_ = SampledSignal{.times = times, .values = std::move(dp)};
+  ddp_ = SampledSignal{.times = std::move(times), .values = std::move(ddp)};
 }
 
 SampledTaskReference SampledTaskReference::from_positions(std::vector<double> times,

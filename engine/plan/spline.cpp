@@ -1,5 +1,7 @@
 #include "engine/plan/spline.hpp"
+
 #include "engine/base/text.hpp"
+#include "engine/plan/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,15 +34,7 @@ void validate(const std::vector<double>& times, const Eigen::MatrixXd& values) {
                                 std::to_string(values.rows()));
   if (values.cols() < 1)
     throw std::invalid_argument(who + ": values must have at least one column, got 0");
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    if (!std::isfinite(times[i]))
-      throw std::invalid_argument(who + ": times must be finite, got times[" + std::to_string(i) +
-                                  "] = " + format_number(times[i]));
-    if (i > 0 && !(times[i] > times[i - 1]))
-      throw std::invalid_argument(who + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + format_number(times[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + format_number(times[i - 1]));
-  }
+  check_sample_times("CubicSpline", times);
   for (Eigen::Index c = 0; c < values.cols(); ++c)
     for (Eigen::Index r = 0; r < values.rows(); ++r)
       if (!std::isfinite(values(r, c)))

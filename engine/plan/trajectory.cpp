@@ -1,5 +1,7 @@
 #include "engine/plan/trajectory.hpp"
+
 #include "engine/base/text.hpp"
+#include "engine/plan/reference.hpp"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -67,30 +69,33 @@ std::string_view to_string(Schedule schedule) {
 }
 
 std::string to_string(const ScheduleValue& value) {
-  return "(s " + format_number(value.s) + ", ds " + format_number(value.ds) + ", dds " + format_number(value.dds) + ")";
+  return "(s " + format_number(value.s) + ", ds " + format_number(value.ds) + ", dds " +
+         format_number(value.dds) + ")";
 }
 
 ScheduleValue evaluate_schedule(Schedule schedule, double t, double duration) {
   check_duration("evaluate_schedule", duration);
   // The boundaries come before the polynomial (so e.g. cubic s̈(0) is 0, not 6/T²).
-  if (t <= 0.0) return {0.0, 0.0, 0.0};
-  if (t >= duration) return {1.0, 0.0, 0.0};
+  if (t <= 0.0) return ScheduleValue{.s = 0.0, .ds = 0.0, .dds = 0.0};
+  if (t >= duration) return ScheduleValue{.s = 1.0, .ds = 0.0, .dds = 0.0};
   const double T = duration;
   const double u = t / T;
   // Powers through std::pow, as the reference implementation's u**k, for bit-level agreement.
   switch (schedule) {
     case Schedule::linear:
-      return {u, 1.0 / T, 0.0};
+      return ScheduleValue{.s = u, .ds = 1.0 / T, .dds = 0.0};
     case Schedule::cubic:
       // s = 3u² − 2u³, s' = 6u − 6u², s'' = 6 − 12u
-      return {3.0 * std::pow(u, 2) - 2.0 * std::pow(u, 3), (6.0 * u - 6.0 * std::pow(u, 2)) / T,
-              (6.0 - 12.0 * u) / std::pow(T, 2)};
+      return ScheduleValue{.s = 3.0 * std::pow(u, 2) - 2.0 * std::pow(u, 3),
+                           .ds = (6.0 * u - 6.0 * std::pow(u, 2)) / T,
+                           .dds = (6.0 - 12.0 * u) / std::pow(T, 2)};
     case Schedule::quintic:
     case Schedule::minimum_jerk:
       // s = 10u³ − 15u⁴ + 6u⁵, s' = 30u² − 60u³ + 30u⁴, s'' = 60u − 180u² + 120u³
-      return {10.0 * std::pow(u, 3) - 15.0 * std::pow(u, 4) + 6.0 * std::pow(u, 5),
-              (30.0 * std::pow(u, 2) - 60.0 * std::pow(u, 3) + 30.0 * std::pow(u, 4)) / T,
-              (60.0 * u - 180.0 * std::pow(u, 2) + 120.0 * std::pow(u, 3)) / std::pow(T, 2)};
+      return ScheduleValue{
+          .s = 10.0 * std::pow(u, 3) - 15.0 * std::pow(u, 4) + 6.0 * std::pow(u, 5),
+          .ds = (30.0 * std::pow(u, 2) - 60.0 * std::pow(u, 3) + 30.0 * std::pow(u, 4)) / T,
+          .dds = (60.0 * u - 180.0 * std::pow(u, 2) + 120.0 * std::pow(u, 3)) / std::pow(T, 2)};
   }
   throw std::invalid_argument("evaluate_schedule: unknown schedule value " +
                               std::to_string(static_cast<int>(schedule)));
@@ -154,62 +159,66 @@ void PointToPointJointReference::sample(double t, Eigen::Ref<Eigen::VectorXd> q,
 // ---------------------------------------------------------------------------------------------
 // Minimum jerk through via-points
 
-MinimumJerkViaPoints::MinimumJerkViaPoints(Eigen::MatrixXd points, std::vector<double> times)
-    : points_(std::move(points)), times_(std::move(times)) {
-  const char* who = "MinimumJerkViaPoints";
-  if (points_.rows() < 2)
-    throw std::invalid_argument(std::string(who) + ": at least 2 points are required, got " +
-                                std::to_string(points_.rows()));
-  if (points_.cols() < 1)
-    throw std::invalid_argument(std::string(who) +
-                                ": points must have at least one component, got 0");
-  if (static_cast<Eigen::Index>(times_.size()) != points_.rows())
-    throw std::invalid_argument(std::string(who) + ": times has " + std::to_string(times_.size()) +
-                                " entries but there are " + std::to_string(points_.rows()) +
-                                " points");
-  if (!points_.allFinite())
-    throw std::invalid_argument(std::string(who) + ": points must be finite");
-  for (std::size_t i = 0; i < times_.size(); ++i) {
-    if (!std::isfinite(times_[i]))
-      throw std::invalid_argument(std::string(who) + ": times must be finite, got times[" +
-                                  std::to_string(i) + "] = " + format_number(times_[i]));
-    if (i > 0 && !(times_[i] > times_[i - 1]))
-      throw std::invalid_argument(std::string(who) + ": times must increase strictly, got times[" +
-                                  std::to_string(i) + "] = " + format_number(times_[i]) + " after times[" +
-                                  std::to_string(i - 1) + "] = " + format_number(times_[i - 1]));
-  }
+namespace {
 
-  // Unknowns: c_k of segment j at index 6j + k, u = (t − t_j)/h_j on each segment. Equations
-  // (6 per segment): rest at both ends (p, ṗ, p̈ given), and at each interior point the position
-  // on both sides plus continuity of derivatives 1 … 4 — the optimality conditions of
-  // min ∫‖p⃛‖² dt with the interior positions fixed. Every component shares the matrix.
-  const Eigen::Index m = segments();
+constexpr const char* kViaPoints = "MinimumJerkViaPoints";
+
+// Throws std::invalid_argument unless there are >= 2 finite points with one strictly
+// increasing finite time each.
+void validate_via_points(const Eigen::MatrixXd& points, const std::vector<double>& times) {
+  const std::string who = kViaPoints;
+  if (points.rows() < 2)
+    throw std::invalid_argument(who + ": at least 2 points are required, got " +
+                                std::to_string(points.rows()));
+  if (points.cols() < 1)
+    throw std::invalid_argument(who + ": points must have at least one component, got 0");
+  if (static_cast<Eigen::Index>(times.size()) != points.rows())
+    throw std::invalid_argument(who + ": times has " + std::to_string(times.size()) +
+                                " entries but there are " + std::to_string(points.rows()) +
+                                " points");
+  if (!points.allFinite()) throw std::invalid_argument(who + ": points must be finite");
+  check_sample_times(kViaPoints, times);
+}
+
+// The linear system A c = rhs of the via-point spline: A sparse, one rhs column per component.
+struct ViaPointSystem {
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs;
+};
+
+// Unknowns: c_k of segment j at index 6j + k, u = (t − t_j)/h_j on each segment. Equations
+// (6 per segment): rest at both ends (p, ṗ, p̈ given), and at each interior point the position
+// on both sides plus continuity of derivatives 1 … 4 — the optimality conditions of
+// min ∫‖p⃛‖² dt with the interior positions fixed. Every component shares the matrix.
+ViaPointSystem assemble_via_point_system(const Eigen::MatrixXd& points,
+                                         const std::vector<double>& times) {
+  const auto m = static_cast<Eigen::Index>(times.size()) - 1;
   const Eigen::Index n = kCoefficients * m;
   const auto h = [&](Eigen::Index j) {
-    return times_[static_cast<std::size_t>(j) + 1] - times_[static_cast<std::size_t>(j)];
+    return times[static_cast<std::size_t>(j) + 1] - times[static_cast<std::size_t>(j)];
   };
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(n) * kCoefficients);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, points_.cols());
+  ViaPointSystem sys{.entries = {}, .rhs = Eigen::MatrixXd::Zero(n, points.cols())};
+  auto& entries = sys.entries;
+  entries.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(kCoefficients));
   Eigen::Index row = 0;
   const auto col = [](Eigen::Index segment, int k) { return kCoefficients * segment + k; };
 
   // Start: p(0) = p_0, ṗ(0) = 0, p̈(0) = 0 (d^r/du^r at u = 0 is r! c_r).
   for (int r = 0; r < 3; ++r)
     entries.emplace_back(row + r, col(0, r), falling(r, r));
-  rhs.row(row) = points_.row(0);
+  sys.rhs.row(row) = points.row(0);
   row += 3;
   for (Eigen::Index i = 1; i < m; ++i) {
     const Eigen::Index left = i - 1, right = i;
     // Left segment ends at p_i: Σ c_k = p_i.
     for (int k = 0; k < kCoefficients; ++k)
       entries.emplace_back(row, col(left, k), 1.0);
-    rhs.row(row++) = points_.row(i);
+    sys.rhs.row(row++) = points.row(i);
     // Right segment starts at p_i: c_0 = p_i.
     entries.emplace_back(row, col(right, 0), 1.0);
-    rhs.row(row++) = points_.row(i);
-    // d^r p/dt^r continuous, scaled by h_left^r: Σ k!/(k−r)! c_k^left − (h_l/h_r)^r r! c_r^right =
-    // 0
+    sys.rhs.row(row++) = points.row(i);
+    // d^r p/dt^r continuous, scaled by h_left^r:
+    // Σ k!/(k−r)! c_k^left − (h_l/h_r)^r r! c_r^right = 0
     const double ratio = h(left) / h(right);
     for (int r = 1; r <= 4; ++r) {
       for (int k = r; k < kCoefficients; ++k)
@@ -222,22 +231,35 @@ MinimumJerkViaPoints::MinimumJerkViaPoints(Eigen::MatrixXd points, std::vector<d
   for (int r = 0; r < 3; ++r)
     for (int k = r; k < kCoefficients; ++k)
       entries.emplace_back(row + r, col(m - 1, k), falling(k, r));
-  rhs.row(row) = points_.row(m);
-  row += 3;
+  sys.rhs.row(row) = points.row(m);
+  return sys;
+}
 
+// The coefficients solving the system by sparse LU; throws when it is singular.
+Eigen::MatrixXd solve_via_point_system(const ViaPointSystem& sys) {
+  const Eigen::Index n = sys.rhs.rows();
   Eigen::SparseMatrix<double> a(n, n);
-  a.setFromTriplets(entries.begin(), entries.end());
+  a.setFromTriplets(sys.entries.begin(), sys.entries.end());
   a.makeCompressed();
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(a);
   if (lu.info() != Eigen::Success)
-    throw std::invalid_argument(std::string(who) +
+    throw std::invalid_argument(std::string(kViaPoints) +
                                 ": the spline system is singular (times too close together?)");
-  coefficients_ = lu.solve(rhs);
-  if (lu.info() != Eigen::Success || !coefficients_.allFinite())
-    throw std::invalid_argument(std::string(who) +
+  Eigen::MatrixXd coefficients = lu.solve(sys.rhs);
+  if (lu.info() != Eigen::Success || !coefficients.allFinite())
+    throw std::invalid_argument(std::string(kViaPoints) +
                                 ": the spline system could not be solved (times too close "
                                 "together?)");
+  return coefficients;
+}
+
+}  // namespace
+
+MinimumJerkViaPoints::MinimumJerkViaPoints(Eigen::MatrixXd points, std::vector<double> times)
+    : points_(std::move(points)), times_(std::move(times)) {
+  validate_via_points(points_, times_);
+  coefficients_ = solve_via_point_system(assemble_via_point_system(points_, times_));
 }
 
 Eigen::Index MinimumJerkViaPoints::segment_at(double t) const {

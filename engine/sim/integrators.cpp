@@ -9,9 +9,7 @@
 #include <string>
 
 namespace skelarm {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 int apply_joint_stops(const ArmModel& model, RobotState& state) {
   int clamped = 0;
@@ -43,7 +41,8 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   check_size("initial q", initial.q.size(), n);
   check_size("initial dq", initial.dq.size(), n);
   if (!(duration > 0) || !std::isfinite(duration))
-    throw std::invalid_argument("simulate_robot: duration must be > 0, got " + format_number(duration));
+    throw std::invalid_argument("simulate_robot: duration must be > 0, got " +
+                                format_number(duration));
   if (!(options.dt > 0) || !std::isfinite(options.dt))
     throw std::invalid_argument("simulate_robot: dt must be > 0, got " + format_number(options.dt));
   // With no step the output grid duration·k/steps would be 0/0.
@@ -59,7 +58,7 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   using Stepper = odeint::runge_kutta_dopri5<State>;
 
   Workspace ws(model);
-  RobotState s{Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  RobotState s{.q = Eigen::VectorXd(n), .dq = Eigen::VectorXd(n)};
   Eigen::VectorXd ddq(n);
   auto rhs = [&](const State& x, State& dxdt, double t) {
     const Eigen::Map<const Eigen::VectorXd> xs(x.data(), 2 * n);

@@ -41,9 +41,40 @@ void validate(const ArmModel& plant, const RobotState& initial, const Controlled
     throw std::invalid_argument("simulate_controlled: the initial state is not finite");
   for (const Disturbance& d : o.disturbances)
     if (!(d.start <= d.stop) || !d.force.allFinite())
-      throw std::invalid_argument("simulate_controlled: a disturbance needs start <= stop and a "
-                                  "finite force, got start " + format_number(d.start) + ", stop " +
-                                  format_number(d.stop));
+      throw std::invalid_argument(
+          "simulate_controlled: a disturbance needs start <= stop and a "
+          "finite force, got start " +
+          format_number(d.start) + ", stop " + format_number(d.stop));
+}
+
+// Indices of the log channels of a controlled run (-1 for those it does not have).
+struct RunChannels {
+  int q{-1}, dq{-1}, tau{-1};
+  int controller{-1};  ///< the first of the controller's channels
+  int tip{-1}, f_ext{-1};
+};
+
+// q, dq, tau, the controller's channels, tip and (with disturbances) f_ext, in that order.
+RunChannels add_run_channels(StateLog& log, int n, const Controller& controller, bool disturbed) {
+  RunChannels ch;
+  auto joints = [&](const char* name, const char* unit, const char* label) {
+    return log.add_channel(ChannelInfo{
+        .name = name, .width = n, .unit = unit, .label = label, .columns = joint_columns(n)});
+  };
+  auto planar = [&](const char* name, const char* unit, const char* label) {
+    return log.add_channel(
+        ChannelInfo{.name = name, .width = 2, .unit = unit, .label = label, .columns = {"x", "y"}});
+  };
+  ch.q = joints("q", "rad", "joint angle");
+  ch.dq = joints("dq", "rad/s", "joint velocity");
+  ch.tau = joints("tau", "N*m", "joint torque");
+  for (ChannelInfo& c : controller.channels()) {
+    const int i = log.add_channel(std::move(c));
+    if (ch.controller < 0) ch.controller = i;
+  }
+  ch.tip = planar("tip", "m", "endpoint position");
+  if (disturbed) ch.f_ext = planar("f_ext", "N", "external endpoint force");
+  return ch;
 }
 
 }  // namespace
@@ -57,18 +88,7 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
 
   ControlledRun run;
   StateLog& log = run.log;
-  const int ch_q = log.add_channel({"q", n, "rad", "joint angle", joint_columns(n)});
-  const int ch_dq = log.add_channel({"dq", n, "rad/s", "joint velocity", joint_columns(n)});
-  const int ch_tau = log.add_channel({"tau", n, "N*m", "joint torque", joint_columns(n)});
-  int ch_ctrl = -1;
-  for (ChannelInfo& c : controller.channels()) {
-    const int i = log.add_channel(std::move(c));
-    if (ch_ctrl < 0) ch_ctrl = i;
-  }
-  const int ch_tip = log.add_channel({"tip", 2, "m", "endpoint position", {"x", "y"}});
-  const int ch_f = disturbed ? log.add_channel({"f_ext", 2, "N", "external endpoint force",
-                                                {"x", "y"}})
-                             : -1;
+  const RunChannels ch = add_run_channels(log, n, controller, disturbed);
   log.reserve(static_cast<std::size_t>(steps) + 1);
   log.arm = plant;
   log.producer = controller.name();
@@ -89,14 +109,14 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
     controller.update(t, state);
     controller.control(t, state, tau);
     log.begin_frame(t);
-    log.set(ch_q, state.q);
-    log.set(ch_dq, state.dq);
-    log.set(ch_tau, tau);
-    if (ch_ctrl >= 0) controller.record(log, ch_ctrl);
-    log.set(ch_tip, endpoint_position(plant, state.q));
+    log.set(ch.q, state.q);
+    log.set(ch.dq, state.dq);
+    log.set(ch.tau, tau);
+    if (ch.controller >= 0) controller.record(log, ch.controller);
+    log.set(ch.tip, endpoint_position(plant, state.q));
     if (disturbed) {
       push.force = disturbance_force(options.disturbances, t);
-      log.set(ch_f, push.force);
+      log.set(ch.f_ext, push.force);
     }
     return tau.allFinite();
   };

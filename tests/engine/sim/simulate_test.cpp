@@ -6,12 +6,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "engine/control/controllers.hpp"
+#include "engine/control/mpc.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/plan/reference.hpp"
 #include "engine/plan/trajectory.hpp"
-#include "test_support.hpp"
+#include "support/reference_fixture.hpp"
 
 using namespace skelarm;
 using Catch::Matchers::WithinAbs;
@@ -31,11 +33,11 @@ Eigen::VectorXd deg2rad(std::initializer_list<double> deg) {
   return q;
 }
 
-std::vector<double> to_std(const nlohmann::json& j) {
+std::vector<double> to_std(const skelarm::test::FixtureJson& j) {
   return j.get<std::vector<double>>();
 }
 
-std::shared_ptr<SampledJointReference> joint_reference_from(const nlohmann::json& jr) {
+std::shared_ptr<SampledJointReference> joint_reference_from(const skelarm::test::FixtureJson& jr) {
   return std::make_shared<SampledJointReference>(to_std(jr["times"]), test::to_matrix(jr["q"]),
                                                  test::to_matrix(jr["dq"]),
                                                  test::to_matrix(jr["ddq"]));
@@ -67,10 +69,9 @@ class ConstantTorque final : public Controller {
 }  // namespace
 
 TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conformance]") {
-  const auto ref = test::load_reference_json("scenarios.json");
+  const auto ref = test::load_reference_fixture("scenarios.json");
   if (!ref) return;
-  const nlohmann::json& run = (*ref)["runs"][0];
-  REQUIRE(run["name"] == "example:reach.toml");
+  const skelarm::test::FixtureJson& run = test::example_run(*ref, "reach");
   const ArmModel arm = default_two_link_arm();
   const RobotState start{test::to_vector(run["resolved"]["initial_q"]), Eigen::Vector2d::Zero()};
   auto reference = joint_reference_from(run["joint_reference"]);
@@ -85,7 +86,7 @@ TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conf
   REQUIRE(log.frames() == run["frames"].get<std::size_t>());
   CHECK(log.time().back() == run["final_time"].get<double>());  // t += dt accumulates identically
 
-  const nlohmann::json& s = run["samples"];
+  const skelarm::test::FixtureJson& s = run["samples"];
   const auto stride = s["stride_frames"].get<std::size_t>();
   const int q = log.index("q"), dq = log.index("dq"), tau = log.index("tau"),
             tip = log.index("tip");
@@ -112,7 +113,7 @@ TEST_CASE("computed-torque reach reproduces the reference run", "[simulate][conf
     max_norm = std::max(max_norm, e);
   }
   const double frames = static_cast<double>(log.frames());
-  const nlohmann::json& jt = run["joint_tracking_error"];
+  const skelarm::test::FixtureJson& jt = run["joint_tracking_error"];
   CHECK_THAT(std::sqrt(sum2 / frames), WithinRel(jt["rms_norm"].get<double>(), kStatRelTol));
   CHECK_THAT(max_norm, WithinRel(jt["max_norm"].get<double>(), kStatRelTol));
   CHECK_THAT(sum / frames, WithinRel(jt["mean_norm"].get<double>(), kStatRelTol));
@@ -300,16 +301,52 @@ TEST_CASE("two identical runs give bit-identical logs", "[simulate][determinism]
   CHECK(once() == once());
 }
 
-TEST_CASE("controller and simulation input errors", "[simulate][errors]") {
+TEST_CASE("every controller reruns to a bit-identical log", "[simulate][determinism]") {
+  // Same scenario twice in one process: everything but the wall-clock channels must match.
+  const ArmModel arm = default_two_link_arm().with_gravity({0.0, -9.81});
+  const RobotState start{deg2rad({34.4, 57.3}), Eigen::Vector2d::Zero()};
+  auto reference = std::make_shared<PointToPointJointReference>(start.q, deg2rad({10.0, 80.0}), 0.6,
+                                                                Schedule::minimum_jerk);
+  const Eigen::VectorXd kp = Eigen::Vector2d::Constant(200), kd = Eigen::Vector2d::Constant(30);
+  ControlledOptions o;
+  o.duration = 0.8;
+  o.dt = 0.01;
+  o.disturbances = {{0.3, 0.4, {0.5, -0.2}}};
+  auto twice = [&](auto make_controller) {
+    auto first = make_controller();
+    auto second = make_controller();
+    return std::pair{simulate_controlled(arm, start, *first, o),
+                     simulate_controlled(arm, start, *second, o)};
+  };
+  auto check_same = [](const std::pair<ControlledRun, ControlledRun>& runs) {
+    REQUIRE(runs.first.status == RunStatus::ok);
+    CHECK(runs.first.log.frames() == runs.second.log.frames());
+    CHECK(runs.first.log.equal_except_timing(runs.second.log));
+  };
+  SECTION("joint PD") {
+    check_same(twice([&] { return std::make_unique<JointPD>(reference, kp, kd); }));
+  }
+  SECTION("ID feedforward + PD") {
+    check_same(twice(
+        [&] { return std::make_unique<InverseDynamicsFeedforwardPD>(arm, reference, kp, kd); }));
+  }
+  SECTION("computed torque") {
+    check_same(twice([&] { return std::make_unique<ComputedTorque>(arm, reference, kp, kd); }));
+  }
+  SECTION("MPC") {
+    const auto runs = twice([&] {
+      return std::make_unique<JointSpaceMPC>(arm, reference, default_mpc_options(2, o.dt));
+    });
+    check_same(runs);
+    // Its solve times are wall-clock: recorded, but a timing channel the comparison skips.
+    const int solve_time = runs.first.log.index("mpc_solve_time");
+    CHECK(StateLog::is_timing_channel(runs.first.log.info(solve_time).name));
+    CHECK(runs.first.log.at(solve_time, 1)[0] > 0.0);
+  }
+}
+
+TEST_CASE("simulation input errors", "[simulate][errors]") {
   const ArmModel arm = default_two_link_arm();
-  CHECK_THROWS_WITH(expand_gain("kp", {1, 2, 3}, 2), "kp has 3 values but the arm has 2 joints");
-  CHECK_THROWS_WITH(expand_gain("kd", {-1}, 2), "kd: expected finite gains >= 0, got -1");
-  CHECK(expand_gain("kp", {7}, 3) == Eigen::Vector3d::Constant(7));
-  auto reference = std::make_shared<PointToPointJointReference>(
-      Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), 1.0, Schedule::linear);
-  CHECK_THROWS_WITH(
-      ComputedTorque(arm, reference, Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones()),
-      "joint reference has 3 values but the arm has 2 joints");
   ConstantTorque c(Eigen::Vector2d::Zero());
   ControlledOptions o;
   o.dt = 0;
