@@ -1,4 +1,8 @@
-# skelarm::render — off-screen GL (OSMesa and/or EGL surfaceless), scenes, plots, PNG.
+# skelarm::scene (render/scene/) — plain-data scenes, no GL. Built first and always.
+add_subdirectory(scene)
+
+# skelarm::render — off-screen GL canvas (OSMesa and/or EGL surfaceless), font, PNG, run
+# rendering, video. Draws the scenes of skelarm::scene.
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -11,15 +15,21 @@ endif()
 if(SKELARM_WITH_EGL)
   pkg_check_modules(EGL IMPORTED_TARGET egl)
 endif()
-if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
-  message(FATAL_ERROR "skelarm needs an off-screen GL library: install libosmesa6-dev or libegl-dev")
-endif()
 
 file(GLOB SKELARM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
+  # Scenes, plots and PNG still build; the canvas is backends/no_gl_canvas.cpp, which throws
+  # GlUnavailable (saying what to install) when a picture is to be drawn.
+  message(WARNING "skelarm: no off-screen GL library found (libegl-dev or libosmesa6-dev): "
+                  "rendering pictures will fail at run time with GlUnavailable")
+  list(REMOVE_ITEM SKELARM_RENDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/canvas.cpp)
+  list(APPEND SKELARM_RENDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/backends/no_gl_canvas.cpp)
+endif()
 add_library(skelarm_render STATIC ${SKELARM_RENDER_SOURCES})
 add_library(skelarm::render ALIAS skelarm_render)
 skelarm_include_root(skelarm_render . render)
-target_link_libraries(skelarm_render PUBLIC skelarm::engine PRIVATE PNG::PNG Freetype::Freetype Threads::Threads)
+target_link_libraries(skelarm_render PUBLIC skelarm::scene skelarm::engine
+                                     PRIVATE PNG::PNG Freetype::Freetype Threads::Threads)
 if(OSMESA_FOUND)
   target_sources(skelarm_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/backends/osmesa_context.cpp)
   target_link_libraries(skelarm_render PRIVATE PkgConfig::OSMESA)
@@ -40,5 +50,8 @@ if(OSMESA_FOUND)
 endif()
 if(EGL_FOUND)
   list(APPEND SKELARM_RENDER_BACKENDS egl)
+endif()
+if(NOT SKELARM_RENDER_BACKENDS)
+  set(SKELARM_RENDER_BACKENDS "none")
 endif()
 message(STATUS "skelarm render backends: ${SKELARM_RENDER_BACKENDS}")

@@ -3,29 +3,13 @@
 /// surfaceless, both Mesa llvmpipe on a machine without a GPU), multisampled.
 
 #include <memory>
-#include <stdexcept>
 #include <string>
-#include <string_view>
 
+#include "render/backend.hpp"
 #include "render/image.hpp"
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render {
-
-/// Which off-screen GL implementation to use. `automatic` tries EGL surfaceless then OSMesa
-/// (or only what the build has) and takes the first that creates a context.
-enum class Backend { automatic, osmesa, egl };
-const char* to_string(Backend b);
-/// "auto", "osmesa", "egl"; throws std::invalid_argument naming the accepted values.
-Backend parse_backend(std::string_view text);
-/// Backends compiled into this build.
-bool backend_available(Backend b);
-
-/// No GL context could be created (or a backend is not compiled in); the message says which
-/// backends were tried and why each failed.
-struct GlUnavailable : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// Cumulative wall time spent by a canvas (seconds), for the draw / read-back split.
 struct CanvasTimings {
@@ -40,7 +24,7 @@ struct CanvasTimings {
 class Canvas {
  public:
   /// Create a context able to draw images up to max_width × max_height.
-  /// Throws GlUnavailable.
+  /// Throws GlUnavailable (always, in a build configured without any GL library).
   Canvas(Backend backend, int max_width, int max_height);
   ~Canvas();
   Canvas(const Canvas&) = delete;
@@ -51,7 +35,8 @@ class Canvas {
 
   /// Metrics of the font the canvas draws text with (for scene layout).
   const TextMetrics& text_metrics() const;
-  /// GL_RENDERER, GL_VERSION and the backend, e.g. "llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Compatibility Profile) Mesa 22.3.6; osmesa".
+  /// GL_RENDERER, GL_VERSION and the backend, e.g. "llvmpipe (LLVM 15.0.6, 256 bits); 4.5
+  /// (Compatibility Profile) Mesa 22.3.6; osmesa".
   const std::string& renderer() const;
   /// The backend actually in use (never `automatic`).
   Backend backend() const;

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render {
 

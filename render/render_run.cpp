@@ -17,9 +17,9 @@
 #include <string_view>
 #include <system_error>
 
-#include "render/arm_scene.hpp"
-#include "render/plot.hpp"
-#include "render/run_plots.hpp"
+#include "render/scene/arm_scene.hpp"
+#include "render/scene/plot.hpp"
+#include "render/scene/run_plots.hpp"
 
 extern char** environ;
 

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "render/scene.hpp"
-#include "render/tessellate.hpp"
+#include "render/scene/scene.hpp"
+#include "render/scene/tessellate.hpp"
 
 namespace skelarm::render {
 

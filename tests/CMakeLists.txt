@@ -41,6 +41,7 @@ skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine
 if(NOT SKELARM_ENGINE_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   skelarm_test_suite(io FOLDERS engine/io LIBS skelarm::io nlohmann_json::nlohmann_json)
+  skelarm_test_suite(scene FOLDERS render/scene LIBS skelarm::scene)
   skelarm_test_suite(render FOLDERS render LIBS skelarm::render skelarm::io nlohmann_json::nlohmann_json)
   skelarm_test_suite(report FOLDERS report LIBS skelarm::report skelarm::io skelarm::render nlohmann_json::nlohmann_json)
   skelarm_test_suite(cli FOLDERS tools LIBS skelarm::io nlohmann_json::nlohmann_json)

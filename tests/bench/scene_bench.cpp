@@ -4,11 +4,11 @@
 
 #include <memory>
 
-#include "engine/io/scenario_file.hpp"
 #include "engine/io/scenario.hpp"
-#include "render/arm_scene.hpp"
-#include "render/plot.hpp"
-#include "render/run_plots.hpp"
+#include "engine/io/scenario_file.hpp"
+#include "render/scene/arm_scene.hpp"
+#include "render/scene/plot.hpp"
+#include "render/scene/run_plots.hpp"
 
 using namespace skelarm;
 using namespace skelarm::render;
@@ -48,7 +48,7 @@ const ReachRun& reach() {
 // One frame at every log frame (fps 500), the scene reused as render_run does.
 void BM_FrameScene(benchmark::State& state) {
   const ReachRun& r = reach();
-  RenderOptions opt;
+  SceneOptions opt;
   opt.fps = 500;
   opt.show_com = true;
   FrameSequence seq(*r.input, opt, r.metrics);
@@ -77,7 +77,7 @@ BENCHMARK(BM_PlotScene)->Unit(benchmark::kMicrosecond);
 // path.png's spec and scene (FK of every logged pose, ghosts, legend placement).
 void BM_PathScene(benchmark::State& state) {
   const ReachRun& r = reach();
-  const RenderOptions opt;
+  const SceneOptions opt;
   for (auto _ : state) {
     const Scene scene = plot_scene(path_plot_spec(*r.input, opt), r.metrics);
     benchmark::DoNotOptimize(scene.items.data());

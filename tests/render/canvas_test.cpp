@@ -471,8 +471,10 @@ TEST_CASE("canvas: smaller scenes and a refilled glyph atlas draw the same pixel
   auto alphabet = [](int first_size, int last_size) {
     Scene s = blank(640, 480);
     for (int size = first_size; size <= last_size; ++size) {
-      s.add(Text{{5.0, 10.0 + 4 * (size - first_size)}, "ABCDEFGHIJKLMNOPQRSTUVWXYZ",
-                 static_cast<double>(size), colors::black});
+      s.add(Text{{5.0, 10.0 + 4 * (size - first_size)},
+                 "ABCDEFGHIJKLMNOPQRSTUVWXYZ",
+                 static_cast<double>(size),
+                 colors::black});
     }
     return s;
   };

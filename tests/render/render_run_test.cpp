@@ -13,18 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/scenario.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/io/scenario.hpp"
-#include "render/arm_scene.hpp"
 #include "render/canvas.hpp"
-#include "render/palette.hpp"
 #include "render/png.hpp"
 #include "render/render_run.hpp"
-#include "render/run_plots.hpp"
-#include "test_support.hpp"
+#include "render/scene/arm_scene.hpp"
+#include "render/scene/palette.hpp"
+#include "render/scene/run_plots.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 using namespace skelarm;
 using namespace skelarm::render;

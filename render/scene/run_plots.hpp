@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "render/plot.hpp"
-#include "render/render_run.hpp"
+#include "render/scene/plot.hpp"
+#include "render/scene/render_input.hpp"
 
 namespace skelarm::render {
 

@@ -1,10 +1,10 @@
-#include "render/run_plots.hpp"
+#include "render/scene/run_plots.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "engine/model/kinematics.hpp"
-#include "render/palette.hpp"
+#include "render/scene/palette.hpp"
 
 namespace skelarm::render {
 

@@ -1,4 +1,4 @@
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 #include <algorithm>
 #include <array>

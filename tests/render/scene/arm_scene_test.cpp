@@ -1,23 +1,23 @@
-// Tests of render/arm_scene.cpp and render/run_plots.cpp: frame times, interpolation, the
-// animation frame scene, path.png's plot and the time-series plots. No GL.
+// Tests of render/scene/arm_scene.cpp: frame times, interpolation, the animation frame scene
+// and path.png's plot. No GL.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <catch2/catch.hpp>
 
-#include "scene_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
+#include "scene_support.hpp"
 
 #include "engine/model/kinematics.hpp"
 #include "engine/sim/state_log.hpp"
-#include "render/arm_scene.hpp"
-#include "render/palette.hpp"
-#include "render/run_plots.hpp"
+#include "render/scene/arm_scene.hpp"
+#include "render/scene/palette.hpp"
+#include "render/scene/run_plots.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
@@ -30,69 +30,13 @@ namespace {
 constexpr double kFkTol = 1e-12;
 // Pixel positions: products of metres and a scale of a few hundred.
 constexpr double kPixelTol = 1e-9;
-constexpr double kDt = 0.002;
 const ApproxTextMetrics kMetrics;
 
-using QOfT = std::function<Eigen::VectorXd(double)>;
-using FOfT = std::function<Eigen::Vector2d(double)>;
-
-// A log of q(t) (and f_ext(t), tau = q, error = 0.01·q when asked) from 0 to `duration`,
-// time accumulated as t += dt like the simulator.
-StateLog make_log(const ArmModel& arm, double duration, const QOfT& q_of_t,
-                  const FOfT& f_of_t = nullptr, bool mpc = false) {
-  StateLog log;
-  const int n = arm.dof();
-  const int qi = log.add_channel({"q", n, "rad", "joint angles", joint_columns(n)});
-  const int ti = log.add_channel({"tau", n, "N·m", "torque", joint_columns(n)});
-  const int ei = log.add_channel({"error", n, "rad", "q_ref - q", joint_columns(n)});
-  const int fi = f_of_t ? log.add_channel({"f_ext", 2, "N", "force", {"x", "y"}}) : -1;
-  const int mi = mpc ? log.add_channel({"mpc_solve_time", 0, "s", "solve time", {}}) : -1;
-  const long steps = std::lround(duration / kDt);
-  double t = 0.0;
-  for (long k = 0; k <= steps; ++k) {
-    log.begin_frame(t);
-    const Eigen::VectorXd q = q_of_t(t);
-    log.set(qi, q);
-    log.set(ti, q);
-    log.set(ei, Eigen::VectorXd(0.01 * q));
-    if (fi >= 0) log.set(fi, Eigen::VectorXd(f_of_t(t)));
-    if (mi >= 0) log.set(mi, 1e-3 * (1.0 + t));
-    t += kDt;
-  }
-  log.arm = arm;
-  return log;
-}
-
-Eigen::VectorXd q2(double a, double b) {
-  return Eigen::Vector2d(a, b);
-}
-
+using skelarm::render::test::input_for;
 using skelarm::render::test::items_of;
-
-RenderInput input_for(const StateLog& log) {
-  // RenderInput holds an ArmModel, which has no default constructor: aggregate initialisation
-  // with every member named (-Wmissing-field-initializers).
-  RenderInput in{.log = &log,
-                 .arm = *log.arm,
-                 .reference = {},
-                 .targets = {},
-                 .scenario_name = {},
-                 .controller = {},
-                 .tau_max = {}};
-  in.scenario_name = "reach";
-  in.controller = "computed_torque";
-  return in;
-}
-
-// The straight reference from the start endpoint to (0.55, 1.21), linear in time.
-std::vector<Eigen::Vector2d> line_reference(const StateLog& log, const ArmModel& arm) {
-  const Eigen::Vector2d p0 = endpoint_position(arm, log.at(log.index("q"), 0));
-  const Eigen::Vector2d p1(0.55, 1.21);
-  std::vector<Eigen::Vector2d> ref;
-  for (double t : log.time())
-    ref.push_back(p0 + (t / log.time().back()) * (p1 - p0));
-  return ref;
-}
+using skelarm::render::test::line_reference;
+using skelarm::render::test::make_log;
+using skelarm::render::test::q2;
 
 }  // namespace
 
@@ -139,7 +83,7 @@ TEST_CASE("a frame draws each link as a capsule between its FK joints", "[scene]
   const StateLog log = make_log(arm, 0.2, [&](double) { return q2(0, half_pi); });
   RenderInput in = input_for(log);
   in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "goal", colors::purple});
-  RenderOptions opt;
+  SceneOptions opt;
   const ApproxTextMetrics m;
   FrameSequence seq(in, opt, m);
   Scene scene;
@@ -200,7 +144,7 @@ TEST_CASE("show_com adds a marker at each link's FK centre of mass", "[scene]") 
   const ArmModel arm(0.1, {Link{1.0, 1.0, 0.1, {0.5, 0.1}}, Link{0.8, 0.8, 0.05, {0.3, -0.05}}});
   const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, -0.7); });
   RenderInput in = input_for(log);
-  RenderOptions opt;
+  SceneOptions opt;
   opt.show_com = true;
   FrameSequence seq(in, opt, kMetrics);
   Scene scene;
@@ -236,7 +180,7 @@ TEST_CASE("the frame view contains every pose, the reference and the targets", "
   in.reference = line_reference(log, arm);
   in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
   in.targets.push_back({Eigen::Vector2d(-1.9, 0.2), 0.05, "", colors::purple});
-  RenderOptions opt;
+  SceneOptions opt;
   const ApproxTextMetrics m;
   FrameSequence seq(in, opt, m);
   const View v = seq.setup().view;
@@ -272,7 +216,7 @@ TEST_CASE("the trail has one point per frame so far and the reference is dashed"
   const StateLog log = make_log(arm, 2.0, [](double t) { return q2(t, 0.4); });
   RenderInput in = input_for(log);
   in.reference = line_reference(log, arm);
-  RenderOptions opt;
+  SceneOptions opt;
   FrameSequence seq(in, opt, kMetrics);
   Scene scene;
   for (std::size_t j = 0; j < 20; ++j) {
@@ -339,7 +283,7 @@ TEST_CASE("the disturbance arrow appears only under a force and points along it"
       // whichever side of 1.0 the accumulated log time of frame 500 falls
       [&](double t) { return t >= 0.99 && t < 1.49 ? force : Eigen::Vector2d::Zero(); });
   RenderInput in = input_for(log);
-  RenderOptions opt;
+  SceneOptions opt;
   FrameSequence seq(in, opt, kMetrics);
   Scene scene;
   for (std::size_t j = 0; j < seq.times().size(); ++j) {
@@ -369,7 +313,7 @@ TEST_CASE("the caption shows time, controller and endpoint error", "[scene]") {
   const StateLog log = make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.05 * t, 1.0); });
   RenderInput in = input_for(log);
   in.reference = line_reference(log, arm);
-  RenderOptions opt;
+  SceneOptions opt;
   FrameSequence seq(in, opt, kMetrics);
   Scene scene;
   seq.build(45, scene);  // t = 1.5 s at 30 fps
@@ -404,7 +348,7 @@ TEST_CASE("steady-state frames reuse the scene's storage", "[scene]") {
   const StateLog log = make_log(arm, 2.0, [](double t) { return q2(t, 0.4); });
   RenderInput in = input_for(log);
   in.reference = line_reference(log, arm);
-  FrameSequence seq(in, RenderOptions{}, kMetrics);
+  FrameSequence seq(in, SceneOptions{}, kMetrics);
   Scene scene;
   seq.build(0, scene);
   seq.build(1, scene);
@@ -422,7 +366,7 @@ TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]
   RenderInput in = input_for(log);
   in.reference = line_reference(log, arm);
   in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
-  RenderOptions opt;
+  SceneOptions opt;
   opt.ghosts = 4;
   const PlotSpec spec = path_plot_spec(in, opt);
   CHECK(spec.equal_aspect);
@@ -476,86 +420,12 @@ TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]
   CHECK(L.x_min <= 0.0);  // the base
 }
 
-TEST_CASE("run plots: joint error, endpoint error, torque bounds, MPC time", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const auto names = [](const std::vector<RunPlot>& plots) {
-    std::vector<std::string> out;
-    for (const RunPlot& p : plots)
-      out.push_back(p.file.string());
-    return out;
-  };
-  const auto count_dashed = [](const PlotSpec& s) {
-    int n = 0;
-    for (const Series& x : s.series)
-      n += x.dash_px > 0;
-    return n;
-  };
-  const StateLog log = make_log(arm, 1.0, [](double t) { return q2(t, -t); });
-  RenderInput in = input_for(log);
-
-  SECTION("without reference, bounds or MPC") {
-    const auto plots = run_plots(in, 640, 480);
-    CHECK(names(plots) == std::vector<std::string>{"plots/joint_error.png", "plots/torque.png"});
-    CHECK(count_dashed(plots[1].spec) == 0);
-    CHECK(plots[0].spec.y_label == "joint error [rad]");
-    CHECK(plots[0].spec.x_label == "time [s]");
-    CHECK(plots[1].spec.y_label == "torque [N·m]");
-    // joint error values from the error channel
-    REQUIRE(plots[0].spec.series.size() == 2);
-    CHECK(plots[0].spec.series[1].points[500].y == log.at(log.index("error"), 500)[1]);
-    CHECK_THAT(plots[0].spec.title, Contains("reach") && Contains("computed_torque"));
-  }
-  SECTION("with reference, tau_max and MPC") {
-    const StateLog mpc_log = make_log(
-        arm, 1.0, [](double t) { return q2(t, -t); }, nullptr, true);
-    in.log = &mpc_log;
-    in.reference = line_reference(mpc_log, arm);
-    in.tau_max = {1.5, 2.5};
-    const auto plots = run_plots(in, 640, 480);
-    CHECK(names(plots) == std::vector<std::string>{"plots/joint_error.png",
-                                                   "plots/endpoint_error.png", "plots/torque.png",
-                                                   "plots/mpc_solve_time.png"});
-    const PlotSpec& torque = plots[2].spec;
-    CHECK(count_dashed(torque) == 4);
-    for (const Series& s : torque.series)
-      if (s.dash_px > 0) {
-        CHECK(std::abs(s.points.front().y) == (s.color == palette::cycle(0) ? 1.5 : 2.5));
-        CHECK(s.points.front().y == s.points.back().y);
-      }
-    CHECK(plots[1].spec.y_label == "endpoint error [m]");
-    // |p − p_r| at frame 0 is 0 (the reference starts at the start endpoint)
-    CHECK(plots[1].spec.series[2].points[0].y == 0.0);
-    CHECK(plots[3].spec.y_label == "solve time [ms]");
-    CHECK_THAT(plots[3].spec.series[0].points[0].y, WithinAbs(1.0, 1e-12));  // 1e-3 s = 1 ms
-  }
-  SECTION("tau_max of the wrong size") {
-    in.tau_max = {1.0, 2.0, 3.0};
-    CHECK_THROWS_WITH(run_plots(in, 640, 480), "tau_max has 3 values but the arm has 2 joints");
-  }
-  SECTION("q_ref − q when there is no error channel") {
-    StateLog l2;
-    const int qi = l2.add_channel({"q", 2, "rad", "", joint_columns(2)});
-    const int ri = l2.add_channel({"q_ref", 2, "rad", "", joint_columns(2)});
-    l2.begin_frame(0.0);
-    l2.set(qi, q2(0.1, 0.2));
-    l2.set(ri, q2(0.4, 0.1));
-    l2.begin_frame(0.1);
-    l2.set(qi, q2(0.1, 0.2));
-    l2.set(ri, q2(0.4, 0.1));
-    in.log = &l2;
-    const auto plots = run_plots(in, 640, 480);
-    REQUIRE(names(plots) == std::vector<std::string>{"plots/joint_error.png"});
-    CHECK_THAT(plots[0].spec.series[0].points[0].y, WithinAbs(0.3, 1e-15));
-    CHECK_THAT(plots[0].spec.series[1].points[0].y, WithinAbs(-0.1, 1e-15));
-  }
-}
-
 TEST_CASE("a one-frame log still gives a frame, a path plot and plots", "[scene]") {
   const ArmModel arm = default_two_link_arm();
   const StateLog log = make_log(arm, 0.0, [](double) { return q2(0.3, 0.3); });
   REQUIRE(log.frames() == 1);
   RenderInput in = input_for(log);
-  RenderOptions opt;
+  SceneOptions opt;
   FrameSequence seq(in, opt, kMetrics);
   REQUIRE(seq.times().size() == 1);
   Scene scene;
@@ -572,11 +442,11 @@ TEST_CASE("bad render input is rejected with a message", "[scene]") {
   const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, 0.3); });
   RenderInput in = input_for(log);
   in.reference.resize(3);
-  CHECK_THROWS_WITH(FrameSequence(in, RenderOptions{}, kMetrics),
+  CHECK_THROWS_WITH(FrameSequence(in, SceneOptions{}, kMetrics),
                     "the reference has 3 points but the log has 51 frames");
   const ArmModel three(0.0, {Link{}, Link{}, Link{}});
   RenderInput wrong = input_for(log);
   wrong.arm = three;
-  CHECK_THROWS_WITH(FrameSequence(wrong, RenderOptions{}, kMetrics),
+  CHECK_THROWS_WITH(FrameSequence(wrong, SceneOptions{}, kMetrics),
                     "the log's q has 2 columns but the arm has 3 joints");
 }

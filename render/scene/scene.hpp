@@ -52,8 +52,12 @@ enum class Space {
 struct View {
   double scale{1.0};  ///< pixels per metre
   Vec2 offset{};      ///< pixel position of the world origin
-  Vec2 to_pixel(Vec2 world) const { return {offset.x + scale * world.x, offset.y - scale * world.y}; }
-  Vec2 to_world(Vec2 pixel) const { return {(pixel.x - offset.x) / scale, (offset.y - pixel.y) / scale}; }
+  Vec2 to_pixel(Vec2 world) const {
+    return {offset.x + scale * world.x, offset.y - scale * world.y};
+  }
+  Vec2 to_world(Vec2 pixel) const {
+    return {(pixel.x - offset.x) / scale, (offset.y - pixel.y) / scale};
+  }
   bool operator==(const View&) const = default;
 };
 

@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render::palette {
 

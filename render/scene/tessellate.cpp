@@ -1,6 +1,6 @@
 // Triangulation of the scene primitives (see tessellate.hpp).
 
-#include "render/tessellate.hpp"
+#include "render/scene/tessellate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <span>
 #include <vector>
 
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render {
 

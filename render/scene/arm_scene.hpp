@@ -11,11 +11,16 @@
 #include <vector>
 
 #include "engine/model/kinematics.hpp"
-#include "render/plot.hpp"
-#include "render/render_run.hpp"
-#include "render/scene.hpp"
+#include "render/scene/plot.hpp"
+#include "render/scene/render_input.hpp"
+#include "render/scene/scene.hpp"
 
 namespace skelarm::render {
+
+/// Frame times at `fps` frames per simulated second over the log's span: t_j = t_0 + j / fps
+/// for j = 0 … floor((t_end − t_0)·fps + 1e-9); every log frame's time instead when
+/// fps ≥ 1 / (median log step).
+std::vector<double> frame_times(const std::vector<double>& log_time, double fps);
 
 /// Where time t falls in a log: between frames k and k + 1 with weight a ∈ [0, 1] on frame
 /// k + 1. Before the first frame a = 0 at k = 0; after the last, frame k + 1 is the last with a
@@ -118,9 +123,9 @@ class FrameSequence {
   /// Throws std::invalid_argument when the log is missing, has no frames, or its q does not
   /// match the arm.
   /// `input` and `metrics` are referenced, not copied: they must outlive the sequence.
-  FrameSequence(const RenderInput& input, const RenderOptions& options, const TextMetrics& metrics);
-  FrameSequence(const RenderInput&&, const RenderOptions&, const TextMetrics&) = delete;
-  FrameSequence(const RenderInput&, const RenderOptions&, const TextMetrics&&) = delete;
+  FrameSequence(const RenderInput& input, const SceneOptions& options, const TextMetrics& metrics);
+  FrameSequence(const RenderInput&&, const SceneOptions&, const TextMetrics&) = delete;
+  FrameSequence(const RenderInput&, const SceneOptions&, const TextMetrics&&) = delete;
   const std::vector<double>& times() const { return times_; }
   const FrameSetup& setup() const { return setup_; }
   /// Build frame j. In-order calls extend the trail; any other j rebuilds it from frame 0.
@@ -150,6 +155,6 @@ class FrameSequence {
 /// path.png: endpoint path against the reference (equal aspect, metres), start and target
 /// markers with tolerance rings, `options.ghosts` ghosted poses evenly spaced in time, legend
 /// and title "scenario — controller".
-PlotSpec path_plot_spec(const RenderInput& input, const RenderOptions& options);
+PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options);
 
 }  // namespace skelarm::render

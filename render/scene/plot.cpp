@@ -1,4 +1,4 @@
-#include "render/plot.hpp"
+#include "render/scene/plot.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "render/palette.hpp"
+#include "render/scene/palette.hpp"
 
 namespace skelarm::render {
 

@@ -1,4 +1,4 @@
-#include "render/arm_scene.hpp"
+#include "render/scene/arm_scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "engine/base/text.hpp"
-#include "render/palette.hpp"
+#include "render/scene/palette.hpp"
 
 namespace skelarm::render {
 
@@ -414,7 +414,7 @@ void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const Frame
   }
 }
 
-FrameSequence::FrameSequence(const RenderInput& input, const RenderOptions& options,
+FrameSequence::FrameSequence(const RenderInput& input, const SceneOptions& options,
                              const TextMetrics& metrics)
     : input_(&input), metrics_(&metrics), kin_(input.arm), trail_(View{}, kThinPx) {
   if (input.log == nullptr) throw std::invalid_argument("render input has no log");
@@ -503,7 +503,7 @@ void FrameSequence::build(std::size_t j, Scene& scene) {
   last_ = static_cast<long>(j);
 }
 
-PlotSpec path_plot_spec(const RenderInput& input, const RenderOptions& options) {
+PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
   if (input.log == nullptr) throw std::invalid_argument("render input has no log");
   const StateLog& log = *input.log;
   const int qi = log.index("q");

@@ -1,0 +1,48 @@
+#pragma once
+/// @file What the pictures of a run are made from: the log plus the plain facts of its scenario
+/// (RenderInput) and the settings the scene builders read (SceneOptions). Everything is SI /
+/// radians; no file formats and no GL here.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "engine/model/arm_model.hpp"
+#include "engine/sim/state_log.hpp"
+#include "render/scene/scene.hpp"
+
+namespace skelarm::render {
+
+/// A reaching target as the pictures show it.
+struct TargetMark {
+  Eigen::Vector2d pos{Eigen::Vector2d::Zero()};  ///< centre (m)
+  double tolerance{0.02};                        ///< m, radius of the tolerance ring
+  std::string label;                             ///< may be empty
+  Color color{colors::purple};                   ///< ring, dot and label colour
+};
+
+/// What a run's pictures need besides the log. Everything is SI / radians.
+struct RenderInput {
+  const StateLog* log{nullptr};  ///< channels used: time, q (required); tip, q_ref, error, tau,
+                                 ///< f_ext, mpc_solve_time (optional; tip is FK of q when absent)
+  ArmModel arm{default_two_link_arm()};  ///< the plant (for FK and link geometry)
+  /// Task-space reference p_r(t) at each log frame's time (same length as the log), or empty
+  /// when the task has none.
+  std::vector<Eigen::Vector2d> reference;
+  std::vector<TargetMark> targets;  ///< reaching targets (several for multi-target tasks)
+  std::string scenario_name;        ///< shown in titles; may be empty
+  std::string controller;           ///< e.g. "computed_torque"
+  std::vector<double> tau_max;      ///< per joint; empty = unbounded
+};
+
+/// The render settings the scenes depend on (image size, frame rate, what a frame shows).
+struct SceneOptions {
+  int width{640};        ///< image width (px)
+  int height{480};       ///< image height (px)
+  double fps{30.0};      ///< animation frames per simulated second
+  bool show_com{false};  ///< mark each link's centre of mass in the frames
+  bool trail{true};      ///< draw the endpoint's trail in the frames
+  int ghosts{5};         ///< arm poses ghosted in path.png
+};
+
+}  // namespace skelarm::render
