@@ -212,11 +212,9 @@ void remove_stale(const fs::path& out, bool frames, const std::vector<RunPlot>& 
   }
 }
 
-}  // namespace
-
-RenderResult render_run(const RenderInput& input, const RenderOptions& options,
-                        const fs::path& out) {
-  const auto wall_start = Clock::now();
+// The checks that need no file and no GL context: a bad request fails before anything is
+// drawn or written.
+void check_request(const RenderInput& input, const RenderOptions& options) {
   if (input.log == nullptr) throw std::invalid_argument("render input has no log");
   if (options.width <= 0 || options.height <= 0)
     throw std::invalid_argument("image size must be positive, got " +
@@ -225,81 +223,126 @@ RenderResult render_run(const RenderInput& input, const RenderOptions& options,
   if (options.video && !on_path("ffmpeg"))
     throw std::runtime_error(
         "--video needs the ffmpeg program (Debian package ffmpeg), which is not installed");
+}
 
-  RenderResult result;
-  double scene_s = 0.0;
-  auto t0 = Clock::now();
+// Frame rate of the video: the log's own rate when every log frame is shown, else the
+// requested one.
+double video_fps(const std::vector<double>& times, const std::vector<double>& log_time,
+                 double fps) {
+  const std::size_t total = times.size();
+  const bool all = total == log_time.size() && total > 1 && times == log_time;
+  return all ? (total - 1) / (log_time.back() - log_time.front()) : fps;
+}
+
+// Digits of the frame number in file names: 5, more when there are 100000 frames or more.
+int frame_digits(std::size_t total) {
+  int digits = 5;
+  for (std::size_t k = 100000; k < total; k *= 10)
+    ++digits;
+  return digits;
+}
+
+// One rendering in progress: the canvas, the PNG writer and the time spent per stage.
+class RunRenderer {
+ public:
+  RunRenderer(const RenderOptions& options, const fs::path& out, RenderResult& result)
+      : options_(options),
+        out_(out),
+        result_(result),
+        canvas_(options.backend, options.width, options.height),
+        pool_(options.threads, options.png) {
+    result_.renderer = canvas_.renderer();
+  }
+
+  const TextMetrics& metrics() const { return canvas_.text_metrics(); }
+
+  // Build a scene with `build` (timed as scene time) and draw it into the image.
+  template <class Build>
+  void draw(Build build) {
+    const auto t0 = Clock::now();
+    build(scene_);
+    scene_seconds_ += seconds(t0, Clock::now());
+    canvas_.draw(scene_, image_);
+  }
+
+  // The animation: frames/ files and/or the video, with progress calls.
+  void frames(const RenderInput& input) {
+    const auto t0 = Clock::now();
+    FrameSequence frames(input, options_, metrics());
+    scene_seconds_ += seconds(t0, Clock::now());
+    const std::vector<double>& times = frames.times();
+    const std::size_t total = times.size();
+    const int digits = frame_digits(total);
+    std::optional<VideoPipe> video;
+    if (options_.video)
+      video.emplace(*options_.video, options_.width, options_.height,
+                    video_fps(times, input.log->time(), options_.fps));
+    for (std::size_t j = 0; j < total; ++j) {
+      draw([&](Scene& scene) { frames.build(j, scene); });
+      if (video) video->write(image_);
+      if (options_.frames) submit(frame_name(j, digits));
+      if (options_.progress) options_.progress(static_cast<long>(j + 1), static_cast<long>(total));
+    }
+    result_.frames = static_cast<long>(total);
+    if (video) {
+      video->finish();
+      result_.files.push_back(options_.video->lexically_proximate(out_));
+    }
+  }
+
+  // A plot scene drawn and written to `rel`.
+  void plot(const PlotSpec& spec, const fs::path& rel) {
+    draw([&](Scene& scene) { scene = plot_scene(spec, metrics()); });
+    submit(rel);
+  }
+
+  // Wait for every file and fill in the timings.
+  void finish(double scene_seconds_before) {
+    pool_.wait();
+    result_.scene_seconds = scene_seconds_before + scene_seconds_;
+    result_.canvas = canvas_.timings();
+    result_.encode_seconds = pool_.encode_seconds();
+  }
+
+ private:
+  void submit(const fs::path& rel) {
+    result_.files.push_back(rel);
+    pool_.submit(std::move(image_), out_ / rel);
+    image_ = Image();
+  }
+
+  const RenderOptions& options_;
+  const fs::path& out_;
+  RenderResult& result_;
+  Canvas canvas_;
+  PngWriterPool pool_;
+  Scene scene_;
+  Image image_;
+  double scene_seconds_{0.0};
+};
+
+}  // namespace
+
+RenderResult render_run(const RenderInput& input, const RenderOptions& options,
+                        const fs::path& out) {
+  const auto wall_start = Clock::now();
+  check_request(input, options);
   // Scenes that only need the log are checked before any file is touched.
+  const auto t0 = Clock::now();
   const std::vector<RunPlot> plots = run_plots(input, options.width, options.height);
   const PlotSpec path_spec = path_plot_spec(input, options);
-  scene_s += seconds(t0, Clock::now());
+  const double spec_seconds = seconds(t0, Clock::now());
 
-  Canvas canvas(options.backend, options.width, options.height);
+  RenderResult result;
+  RunRenderer renderer(options, out, result);
   if (!plots.empty()) fs::create_directories(out / "plots");  // a bare recording may have none
   if (options.frames) fs::create_directories(out / "frames");
   remove_stale(out, options.frames, plots);
-  const TextMetrics& metrics = canvas.text_metrics();
-  result.renderer = canvas.renderer();
-  PngWriterPool pool(options.threads, options.png);
-  Scene scene;
-  Image image;
-  const auto submit = [&](const fs::path& rel) {
-    result.files.push_back(rel);
-    pool.submit(std::move(image), out / rel);
-    image = Image();
-  };
-
-  if (options.frames || options.video) {
-    t0 = Clock::now();
-    FrameSequence frames(input, options, metrics);
-    scene_s += seconds(t0, Clock::now());
-    const std::vector<double>& times = frames.times();
-    const std::size_t total = times.size();
-    int digits = 5;
-    for (std::size_t k = 100000; k < total; k *= 10)
-      ++digits;
-
-    std::optional<VideoPipe> video;
-    if (options.video) {
-      // Every log frame: the log's own rate; otherwise the requested one.
-      const std::vector<double>& lt = input.log->time();
-      const bool all = total == lt.size() && total > 1 && times == lt;
-      const double fps = all ? (total - 1) / (lt.back() - lt.front()) : options.fps;
-      video.emplace(*options.video, options.width, options.height, fps);
-    }
-    for (std::size_t j = 0; j < total; ++j) {
-      t0 = Clock::now();
-      frames.build(j, scene);
-      scene_s += seconds(t0, Clock::now());
-      canvas.draw(scene, image);
-      if (video) video->write(image);
-      if (options.frames) submit(frame_name(j, digits));
-      if (options.progress) options.progress(static_cast<long>(j + 1), static_cast<long>(total));
-    }
-    result.frames = static_cast<long>(total);
-    if (video) {
-      video->finish();
-      result.files.push_back(options.video->lexically_proximate(out));
-    }
-  }
-
-  t0 = Clock::now();
-  scene = plot_scene(path_spec, metrics);
-  scene_s += seconds(t0, Clock::now());
-  canvas.draw(scene, image);
-  submit("path.png");
-  for (const RunPlot& p : plots) {
-    t0 = Clock::now();
-    scene = plot_scene(p.spec, metrics);
-    scene_s += seconds(t0, Clock::now());
-    canvas.draw(scene, image);
-    submit(p.file);
-  }
-  pool.wait();
-
-  result.scene_seconds = scene_s;
-  result.canvas = canvas.timings();
-  result.encode_seconds = pool.encode_seconds();
+  if (options.frames || options.video) renderer.frames(input);
+  renderer.plot(path_spec, "path.png");
+  for (const RunPlot& p : plots)
+    renderer.plot(p.spec, p.file);
+  renderer.finish(spec_seconds);
   result.wall_seconds = seconds(wall_start, Clock::now());
   return result;
 }

@@ -63,6 +63,30 @@ class ItemWriter {
     return std::get<T>(items[next_++]);
   }
 
+  /// The next item, a copy of `item` (for items that own no heap storage).
+  template <class T>
+  void add(const T& item) {
+    next<T>() = item;
+  }
+  /// The next item styled as `style` (whose points are ignored), keeping the storage of a
+  /// reused polyline's points: the caller assigns them to the returned vector.
+  std::vector<Vec2>& polyline(const Polyline& style) {
+    Polyline& p = next<Polyline>();
+    std::vector<Vec2> keep = std::move(p.points);
+    p = style;
+    p.points = std::move(keep);
+    return p.points;
+  }
+  /// The next item styled as `style` (whose text is ignored), keeping the storage of a reused
+  /// label's text: the caller assigns it to the returned string.
+  std::string& text(const Text& style) {
+    Text& t = next<Text>();
+    std::string keep = std::move(t.text);
+    t = style;
+    t.text = std::move(keep);
+    return t.text;
+  }
+
  private:
   static void reset(Polyline& p) {
     std::vector<Vec2> keep = std::move(p.points);
@@ -94,9 +118,10 @@ void thin_world(const std::vector<Eigen::Vector2d>& pts, const View& view, std::
 }
 
 // The pixel direction in which target `c`'s label goes: along the reference's arrival at the
-// target (from 20 px before its closest approach), away from the side the endpoint comes from;
-// straight down without a reference.
-Vec2 label_direction(const std::vector<Vec2>& reference, const View& view, Vec2 target) {
+// target (from `lookback_px` before its closest approach), away from the side the endpoint
+// comes from; straight down without a reference.
+Vec2 label_direction(const std::vector<Vec2>& reference, const View& view, Vec2 target,
+                     double lookback_px) {
   const Vec2 c = view.to_pixel(target);
   std::size_t k = 0;
   double best = 1e300;
@@ -108,7 +133,7 @@ Vec2 label_direction(const std::vector<Vec2>& reference, const View& view, Vec2 
   for (std::size_t r = std::min(k + 1, reference.size()); r-- > 0;) {
     const Vec2 from = view.to_pixel(reference[r]);
     const double len = std::hypot(c.x - from.x, c.y - from.y);
-    if (len > 20.0) return {(c.x - from.x) / len, (c.y - from.y) / len};
+    if (len > lookback_px) return {(c.x - from.x) / len, (c.y - from.y) / len};
   }
   return {0.0, 1.0};
 }
@@ -209,8 +234,9 @@ ArmStyle ArmStyle::for_size(int width, int height) {
 }
 
 double caption_band_px(const ArmStyle& style, const TextMetrics& metrics) {
-  // box at 8 px from the top, 6 px padding above and below the text, 6 px below the box
-  return 8.0 + 6.0 + text_height(metrics, style.font_px) + 6.0 + 6.0;
+  // the caption box, its padding above and below the text, and a gap below it
+  return style.caption_inset_px + style.caption_pad_y_px + text_height(metrics, style.font_px) +
+         style.caption_pad_y_px + style.caption_gap_px;
 }
 
 Box run_extent(const RenderInput& input) {
@@ -246,172 +272,195 @@ std::string frame_caption(double time, const std::string& controller,
   return buf;
 }
 
+namespace {
+
+// Base drawing, in link widths: the block's half width and depth, the hatch strokes' length,
+// the width of the base segment from the origin to joint 1.
+constexpr double kBaseHalfWidth = 1.4;
+constexpr double kBaseDepth = 0.8;
+constexpr double kHatchLength = 0.5;
+constexpr double kBaseSegment = 0.6;
+// Target and force labels are this fraction of the caption's font size.
+constexpr double kLabelScale = 0.9;
+// A target label whose direction has |x| (|y|) beyond this is aligned on that side, else
+// centred (about 22° either side of an axis).
+constexpr double kAlignSlope = 0.38;
+
+// The whole task reference, dashed grey, under everything else.
+void add_reference(ItemWriter& w, const FrameSetup& setup) {
+  if (setup.reference.size() < 2) return;
+  const ArmStyle& st = setup.style;
+  w.polyline({.width_px = st.line_px,
+              .color = palette::reference,
+              .dash_px = st.dash_px,
+              .gap_px = st.gap_px})
+      .assign(setup.reference.begin(), setup.reference.end());
+}
+
+// Target i's label text: its own, else "target" (one target) or "target <i+1>".
+void target_label(const FrameSetup& setup, std::size_t i, std::string& out) {
+  const TargetMark& t = setup.targets[i];
+  if (!t.label.empty())
+    out.assign(t.label);
+  else if (setup.targets.size() == 1)
+    out.assign("target");
+  else
+    out.assign("target " + std::to_string(i + 1));
+}
+
+// Targets: tolerance ring (world radius), centre dot and a label outside the ring along its
+// label direction.
+void add_targets(ItemWriter& w, const FrameSetup& setup) {
+  const ArmStyle& st = setup.style;
+  for (std::size_t i = 0; i < setup.targets.size(); ++i) {
+    const TargetMark& t = setup.targets[i];
+    w.add(Ring{.center = vec(t.pos),
+               .radius_world = t.tolerance,
+               .width_px = st.target_ring_px,
+               .color = t.color});
+    w.add(Disk{.center = vec(t.pos), .radius_px = st.target_dot_px, .color = t.color});
+    const double r_px = t.tolerance * setup.view.scale + st.target_ring_px + st.target_label_gap_px;
+    const Vec2 c = setup.view.to_pixel(vec(t.pos));
+    const Vec2 d = i < setup.label_dirs.size() ? setup.label_dirs[i] : Vec2{0.0, 1.0};
+    const HAlign h = d.x > kAlignSlope    ? HAlign::left
+                     : d.x < -kAlignSlope ? HAlign::right
+                                          : HAlign::center;
+    const VAlign v = d.y > kAlignSlope    ? VAlign::top
+                     : d.y < -kAlignSlope ? VAlign::bottom
+                                          : VAlign::middle;
+    target_label(setup, i,
+                 w.text({.anchor = {c.x + r_px * d.x, c.y + r_px * d.y},
+                         .size_px = kLabelScale * st.font_px,
+                         .color = t.color,
+                         .halign = h,
+                         .valign = v}));
+  }
+}
+
+// The endpoint's trail so far.
+void add_trail(ItemWriter& w, const FrameSetup& setup, const FrameState& state) {
+  if (!setup.trail || state.trail.size() < 2) return;
+  w.polyline({.width_px = setup.style.line_px, .color = palette::path})
+      .assign(state.trail.begin(), state.trail.end());
+}
+
+// The base: a block under the origin on a hatched ground line, then the base segment to
+// joint 1 when the base has a length.
+void add_base(ItemWriter& w, const ArmModel& arm, const FrameSetup& setup, const Kinematics& kin) {
+  const ArmStyle& st = setup.style;
+  const Vec2 o = setup.view.to_pixel({0.0, 0.0});
+  const double half = kBaseHalfWidth * st.link_px, depth = kBaseDepth * st.link_px;
+  const double ground = o.y + depth;
+  w.add(Rect{.min = {o.x - half, o.y},
+             .max = {o.x + half, ground},
+             .fill = palette::base,
+             .space = Space::pixel});
+  w.polyline({.width_px = st.ground_px, .color = palette::base, .space = Space::pixel})
+      .assign({{o.x - half - st.ground_overhang_px, ground},
+               {o.x + half + st.ground_overhang_px, ground}});
+  const double hatch = kHatchLength * st.link_px;
+  for (int i = 0; i < st.hatches; ++i) {
+    const double x = o.x - half + (2.0 * half) * i / (st.hatches - 1);
+    w.polyline({.width_px = st.hatch_px, .color = palette::base, .space = Space::pixel})
+        .assign({{x, ground}, {x - hatch, ground + hatch}});
+  }
+  if (arm.base_length() > 0.0)
+    w.polyline({.width_px = kBaseSegment * st.link_px, .color = palette::base})
+        .assign({{0.0, 0.0}, vec(kin.joint_pos.col(0))});
+}
+
+// Links as capsules in their palette colours, then joints and the endpoint on top, then
+// (with show_com) each centre of mass as a black disk with a white centre.
+void add_arm(ItemWriter& w, const ArmModel& arm, const FrameSetup& setup, const Kinematics& kin) {
+  const ArmStyle& st = setup.style;
+  const int n = arm.dof();
+  for (int i = 0; i < n; ++i)
+    w.polyline({.width_px = st.link_px, .color = palette::cycle(i)})
+        .assign({vec(kin.joint_pos.col(i)), vec(kin.joint_pos.col(i + 1))});
+  for (int i = 0; i < n; ++i)
+    w.add(Disk{
+        .center = vec(kin.joint_pos.col(i)), .radius_px = st.joint_px, .color = palette::joint});
+  w.add(Disk{.center = vec(kin.joint_pos.col(n)), .radius_px = st.tip_px, .color = colors::black});
+  if (!setup.show_com) return;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 com = vec(kin.com_pos.col(i));
+    w.add(Disk{.center = com, .radius_px = st.com_px, .color = colors::black});
+    w.add(Disk{.center = com, .radius_px = 0.5 * st.com_px, .color = colors::white});
+  }
+}
+
+// A small ring where the reference is now.
+void add_reference_point(ItemWriter& w, const FrameSetup& setup, const FrameState& state) {
+  if (!state.reference_point) return;
+  w.add(Ring{.center = vec(*state.reference_point),
+             .radius_px = setup.style.reference_dot_px,
+             .width_px = setup.style.reference_dot_line_px,
+             .color = palette::reference});
+}
+
+// The active disturbance force as an arrow from the endpoint, scaled to a readable length,
+// labelled with its magnitude.
+void add_force(ItemWriter& w, const FrameSetup& setup, const FrameState& state,
+               const Kinematics& kin) {
+  const double f_norm = state.force.norm();
+  if (!(f_norm > 0.0 && setup.force_scale > 0.0)) return;
+  const ArmStyle& st = setup.style;
+  const Eigen::Vector2d tip = kin.endpoint();
+  const Vec2 to = vec(tip + setup.force_scale * state.force);
+  w.add(Arrow{.from = vec(tip),
+              .to = to,
+              .width_px = st.force_line_px,
+              .head_px = st.force_head_px,
+              .color = palette::force});
+  const Vec2 end = setup.view.to_pixel(to);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.2f N", f_norm);
+  w.text({.anchor = {end.x + st.force_label_gap_px, end.y},
+          .size_px = kLabelScale * st.font_px,
+          .color = palette::force,
+          .valign = VAlign::middle})
+      .assign(buf);
+}
+
+// The caption in a framed box at the top left, its edges on pixel centres.
+void add_caption(ItemWriter& w, const FrameSetup& setup, const FrameState& state,
+                 const TextMetrics& metrics) {
+  const ArmStyle& st = setup.style;
+  char buf[256];
+  format_caption(buf, sizeof buf, state.time, setup.controller, state.error);
+  const double inset = st.caption_inset_px;
+  const double h = text_height(metrics, st.font_px) + 2 * st.caption_pad_y_px;
+  const double w_px = inset + 2 * st.caption_pad_x_px + metrics.width(buf, st.font_px);
+  w.add(Rect{.min = {inset + 0.5, inset + 0.5},
+             .max = {std::floor(w_px) + 0.5, std::floor(inset + h) + 0.5},
+             .fill = palette::caption_box,
+             .outline = palette::legend_edge,
+             .space = Space::pixel});
+  w.text({.anchor = {inset + st.caption_pad_x_px, inset + h / 2},
+          .size_px = st.font_px,
+          .color = colors::black,
+          .valign = VAlign::middle})
+      .assign(buf);
+}
+
+}  // namespace
+
 void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const FrameState& state,
                        const TextMetrics& metrics, Scene& scene) {
-  const ArmStyle& st = setup.style;
-  const View& view = setup.view;
-  const Kinematics& kin = *state.kin;
   scene.width = setup.width;
   scene.height = setup.height;
   scene.background = colors::white;
-  scene.view = view;
+  scene.view = setup.view;
   ItemWriter w(scene);
-
-  // The whole task reference, dashed grey, under everything else.
-  if (setup.reference.size() >= 2) {
-    Polyline& r = w.next<Polyline>();
-    r.points.assign(setup.reference.begin(), setup.reference.end());
-    r.width_px = st.line_px;
-    r.color = palette::reference;
-    r.dash_px = st.dash_px;
-    r.gap_px = st.gap_px;
-  }
-  // Targets: tolerance ring (world radius), centre dot and label.
-  for (std::size_t i = 0; i < setup.targets.size(); ++i) {
-    const TargetMark& t = setup.targets[i];
-    Ring& ring = w.next<Ring>();
-    ring.center = vec(t.pos);
-    ring.radius_world = t.tolerance;
-    ring.width_px = 2.0;
-    ring.color = t.color;
-    Disk& dot = w.next<Disk>();
-    dot.center = vec(t.pos);
-    dot.radius_px = 2.0;
-    dot.color = t.color;
-    const double r_px = t.tolerance * view.scale + 2.0 + 4.0;
-    const Vec2 c = view.to_pixel(vec(t.pos));
-    const Vec2 d = i < setup.label_dirs.size() ? setup.label_dirs[i] : Vec2{0.0, 1.0};
-    Text& label = w.next<Text>();
-    label.anchor = {c.x + r_px * d.x, c.y + r_px * d.y};
-    label.halign = d.x > 0.38 ? HAlign::left : d.x < -0.38 ? HAlign::right : HAlign::center;
-    label.valign = d.y > 0.38 ? VAlign::top : d.y < -0.38 ? VAlign::bottom : VAlign::middle;
-    if (!t.label.empty())
-      label.text.assign(t.label);
-    else if (setup.targets.size() == 1)
-      label.text.assign("target");
-    else
-      label.text.assign("target " + std::to_string(i + 1));
-    label.size_px = 0.9 * st.font_px;
-    label.color = t.color;
-  }
-  // Trail of the endpoint so far.
-  if (setup.trail && state.trail.size() >= 2) {
-    Polyline& tr = w.next<Polyline>();
-    tr.points.assign(state.trail.begin(), state.trail.end());
-    tr.width_px = st.line_px;
-    tr.color = palette::path;
-  }
-  // Base: a block under the origin on a hatched ground line, then the base segment.
-  {
-    const Vec2 o = view.to_pixel({0.0, 0.0});
-    const double half = 1.4 * st.link_px, depth = 0.8 * st.link_px;
-    Rect& block = w.next<Rect>();
-    block.min = {o.x - half, o.y};
-    block.max = {o.x + half, o.y + depth};
-    block.fill = palette::base;
-    block.space = Space::pixel;
-    Polyline& ground = w.next<Polyline>();
-    ground.points.assign({{o.x - half - 4.0, o.y + depth}, {o.x + half + 4.0, o.y + depth}});
-    ground.width_px = 1.5;
-    ground.color = palette::base;
-    ground.space = Space::pixel;
-    const double hatch = 0.5 * st.link_px;
-    for (int i = 0; i < 5; ++i) {
-      const double x = o.x - half + (2.0 * half) * i / 4.0;
-      Polyline& h = w.next<Polyline>();
-      h.points.assign({{x, o.y + depth}, {x - hatch, o.y + depth + hatch}});
-      h.width_px = 1.0;
-      h.color = palette::base;
-      h.space = Space::pixel;
-    }
-    if (arm.base_length() > 0.0) {
-      Polyline& b = w.next<Polyline>();
-      b.points.assign({{0.0, 0.0}, vec(kin.joint_pos.col(0))});
-      b.width_px = 0.6 * st.link_px;
-      b.color = palette::base;
-    }
-  }
-  // Links as capsules in their palette colours, then joints and the endpoint on top.
-  const int n = arm.dof();
-  for (int i = 0; i < n; ++i) {
-    Polyline& link = w.next<Polyline>();
-    link.points.assign({vec(kin.joint_pos.col(i)), vec(kin.joint_pos.col(i + 1))});
-    link.width_px = st.link_px;
-    link.color = palette::cycle(i);
-  }
-  for (int i = 0; i < n; ++i) {
-    Disk& j = w.next<Disk>();
-    j.center = vec(kin.joint_pos.col(i));
-    j.radius_px = st.joint_px;
-    j.color = palette::joint;
-  }
-  {
-    Disk& tip = w.next<Disk>();
-    tip.center = vec(kin.joint_pos.col(n));
-    tip.radius_px = st.tip_px;
-    tip.color = colors::black;
-  }
-  // Centres of mass: a black disk with a white centre.
-  if (setup.show_com)
-    for (int i = 0; i < n; ++i) {
-      const Vec2 com = vec(kin.com_pos.col(i));
-      Disk& outer = w.next<Disk>();
-      outer.center = com;
-      outer.radius_px = st.com_px;
-      outer.color = colors::black;
-      Disk& inner = w.next<Disk>();
-      inner.center = com;
-      inner.radius_px = 0.5 * st.com_px;
-      inner.color = colors::white;
-    }
-  // Where the reference is now.
-  if (state.reference_point) {
-    Ring& r = w.next<Ring>();
-    r.center = vec(*state.reference_point);
-    r.radius_px = 3.0;
-    r.width_px = 1.5;
-    r.color = palette::reference;
-  }
-  // Active disturbance force at the endpoint, scaled to a readable length.
-  const double f_norm = state.force.norm();
-  if (f_norm > 0.0 && setup.force_scale > 0.0) {
-    const Eigen::Vector2d tip = kin.joint_pos.col(n);
-    const Vec2 to = vec(tip + setup.force_scale * state.force);
-    Arrow& a = w.next<Arrow>();
-    a.from = vec(tip);
-    a.to = to;
-    a.width_px = 3.0;
-    a.head_px = 12.0;
-    a.color = palette::force;
-    Text& label = w.next<Text>();
-    const Vec2 end = view.to_pixel(to);
-    label.anchor = {end.x + 6.0, end.y};
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.2f N", f_norm);
-    label.text.assign(buf);
-    label.size_px = 0.9 * st.font_px;
-    label.color = palette::force;
-    label.valign = VAlign::middle;
-  }
-  // Caption box at the top left.
-  {
-    char buf[256];
-    format_caption(buf, sizeof buf, state.time, setup.controller, state.error);
-    const double h = text_height(metrics, st.font_px) + 12.0;
-    Rect& box = w.next<Rect>();
-    box.min = {8.5, 8.5};
-    box.max = {std::floor(8.0 + 16.0 + metrics.width(buf, st.font_px)) + 0.5,
-               std::floor(8.0 + h) + 0.5};
-    box.fill = palette::caption_box;
-    box.outline = palette::legend_edge;
-    box.space = Space::pixel;
-    Text& text = w.next<Text>();
-    text.text.assign(buf);
-    text.size_px = st.font_px;
-    text.color = colors::black;
-    text.valign = VAlign::middle;
-    text.anchor = {8.0 + 8.0, 8.0 + h / 2};
-  }
+  // Bottom to top.
+  add_reference(w, setup);
+  add_targets(w, setup);
+  add_trail(w, setup, state);
+  add_base(w, arm, setup, *state.kin);
+  add_arm(w, arm, setup, *state.kin);
+  add_reference_point(w, setup, state);
+  add_force(w, setup, state, *state.kin);
+  add_caption(w, setup, state, metrics);
 }
 
 FrameSequence::FrameSequence(const RenderInput& input, const SceneOptions& options,
@@ -441,7 +490,8 @@ FrameSequence::FrameSequence(const RenderInput& input, const SceneOptions& optio
   thin_world(input.reference, setup_.view, setup_.reference);
   setup_.targets = input.targets;
   for (const TargetMark& t : input.targets)
-    setup_.label_dirs.push_back(label_direction(setup_.reference, setup_.view, vec(t.pos)));
+    setup_.label_dirs.push_back(
+        label_direction(setup_.reference, setup_.view, vec(t.pos), setup_.style.label_lookback_px));
   setup_.controller = input.controller;
   setup_.show_com = options.show_com;
   setup_.trail = options.trail;
@@ -503,91 +553,150 @@ void FrameSequence::build(std::size_t j, Scene& scene) {
   last_ = static_cast<long>(j);
 }
 
-PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
-  if (input.log == nullptr) throw std::invalid_argument("render input has no log");
+namespace {
+
+// The target's name in the legend: its label, else "target" (one target) or "target <i+1>".
+std::string target_name(const std::vector<TargetMark>& targets, std::size_t i) {
+  if (!targets[i].label.empty()) return targets[i].label;
+  return targets.size() == 1 ? std::string("target") : "target " + std::to_string(i + 1);
+}
+
+// `count` ghosted poses under the plot, evenly spaced in time from the first frame to the
+// last, later ones darker; the axes include every ghost joint.
+void add_ghosts(const RenderInput& input, int count, double link_px, PlotSpec& spec) {
   const StateLog& log = *input.log;
   const int qi = log.index("q");
-  const ArmStyle st = ArmStyle::for_size(options.width, options.height);
-  PlotSpec spec;
-  spec.width = options.width;
-  spec.height = options.height;
-  spec.equal_aspect = true;
-  spec.x_label = "x [m]";
-  spec.y_label = "y [m]";
-  spec.title = input.scenario_name.empty() ? input.controller
-                                           : input.scenario_name + " — " + input.controller;
-  spec.include.push_back({0.0, 0.0});
-
-  // Ghosted poses, evenly spaced in time from the first frame to the last, later ones darker.
-  Kinematics kin(input.arm);
   const int n = input.arm.dof();
-  const int ghosts = log.frames() == 0 ? 0 : std::max(0, options.ghosts);
+  Kinematics kin(input.arm);
   Eigen::VectorXd q(n);
-  const double ghost_px = 0.7 * st.link_px;
-  for (int g = 0; g < ghosts; ++g) {
-    const double u = ghosts == 1 ? 0.0 : static_cast<double>(g) / (ghosts - 1);
+  for (int g = 0; g < count; ++g) {
+    const double u = count == 1 ? 0.0 : static_cast<double>(g) / (count - 1);
     const double t = log.time().front() + u * (log.time().back() - log.time().front());
     interpolate_row(log, qi, locate(log.time(), t), q);
     forward_kinematics(input.arm, kin, q);
     const double light = kGhostFirst + u * (kGhostLast - kGhostFirst);
-    for (int i = 0; i < n; ++i) {
-      Polyline link;
-      link.points = {vec(kin.joint_pos.col(i)), vec(kin.joint_pos.col(i + 1))};
-      link.width_px = ghost_px;
-      link.color = mix(palette::cycle(i), colors::white, light);
-      spec.underlay.emplace_back(std::move(link));
-    }
+    for (int i = 0; i < n; ++i)
+      spec.underlay.emplace_back(
+          Polyline{.points = {vec(kin.joint_pos.col(i)), vec(kin.joint_pos.col(i + 1))},
+                   .width_px = link_px,
+                   .color = mix(palette::cycle(i), colors::white, light)});
     for (int i = 0; i <= n; ++i) {
-      Disk joint;
-      joint.center = vec(kin.joint_pos.col(i));
-      joint.radius_px = 0.45 * ghost_px;
-      joint.color = mix(palette::joint, colors::white, light);
+      const Disk joint{.center = vec(kin.joint_pos.col(i)),
+                       .radius_px = 0.45 * link_px,
+                       .color = mix(palette::joint, colors::white, light)};
       spec.underlay.emplace_back(joint);
       spec.include.push_back(joint.center);
     }
   }
+}
 
-  std::vector<LegendEntry> legend;
-  if (!input.reference.empty()) {
-    // Wider than the endpoint path drawn over it, so that it shows even where tracking is exact.
-    Series ref{"reference",      {},         mix(palette::reference, colors::white, 0.3),
-               2.5 * st.line_px, st.dash_px, st.gap_px};
-    ref.points.reserve(input.reference.size());
-    for (const Eigen::Vector2d& p : input.reference)
-      ref.points.push_back(vec(p));
-    legend.push_back({ref.label, ref.color, ref.width_px, ref.dash_px, ref.gap_px});
-    spec.series.push_back(std::move(ref));
-  }
-  Series path{"endpoint path", {}, palette::path, st.line_px};
+// The task reference, dashed, lighter and wider than the endpoint path drawn over it, so that
+// it shows even where tracking is exact.
+Series reference_series(const RenderInput& input, const ArmStyle& st) {
+  Series ref{.label = "reference",
+             .color = mix(palette::reference, colors::white, 0.3),
+             .width_px = 2.5 * st.line_px,
+             .dash_px = st.dash_px,
+             .gap_px = st.gap_px};
+  ref.points.reserve(input.reference.size());
+  for (const Eigen::Vector2d& p : input.reference)
+    ref.points.push_back(vec(p));
+  return ref;
+}
+
+// The endpoint's path: FK of every logged q.
+Series endpoint_path(const RenderInput& input, const ArmStyle& st) {
+  const StateLog& log = *input.log;
+  const int qi = log.index("q");
+  Series path{.label = "endpoint path", .color = palette::path, .width_px = st.line_px};
   path.points.reserve(log.frames());
+  Kinematics kin(input.arm);
   for (std::size_t k = 0; k < log.frames(); ++k) {
     forward_kinematics(input.arm, kin, log.at(qi, k));
     path.points.push_back(vec(kin.endpoint()));
   }
-  legend.push_back({path.label, path.color, path.width_px});
-  if (!path.points.empty()) {
-    Series start{"start", {path.points.front()}, palette::start, 0.0};
-    start.marker = Marker::disk;
-    start.marker_px = 5.0;
-    spec.series.push_back(std::move(path));
-    legend.push_back({start.label, start.color, 0.0, 0.0, 0.0, Marker::disk, start.marker_px});
-    spec.series.push_back(std::move(start));
-  }
+  return path;
+}
+
+// A legend row for a line series (no marker).
+LegendEntry line_entry(const Series& s) {
+  return {.label = s.label,
+          .color = s.color,
+          .width_px = s.width_px,
+          .dash_px = s.dash_px,
+          .gap_px = s.gap_px};
+}
+
+// Each target as a tolerance ring with a centre dot over the series, inside the axes, and
+// a legend row.
+void add_target_marks(const RenderInput& input, PlotSpec& spec, std::vector<LegendEntry>& legend) {
   for (std::size_t i = 0; i < input.targets.size(); ++i) {
     const TargetMark& t = input.targets[i];
-    spec.overlay.push_back(Ring{vec(t.pos), 5.0, t.tolerance, 2.0, t.color});
-    spec.overlay.push_back(Disk{vec(t.pos), 2.0, t.color});
+    const Ring ring{.center = vec(t.pos),
+                    .radius_px = 5.0,
+                    .radius_world = t.tolerance,
+                    .width_px = 2.0,
+                    .color = t.color};
+    const Disk dot{.center = vec(t.pos), .radius_px = 2.0, .color = t.color};
+    spec.overlay.emplace_back(ring);
+    spec.overlay.emplace_back(dot);
     spec.include.push_back({t.pos.x() - t.tolerance, t.pos.y() - t.tolerance});
     spec.include.push_back({t.pos.x() + t.tolerance, t.pos.y() + t.tolerance});
-    std::string label = !t.label.empty()            ? t.label
-                        : input.targets.size() == 1 ? std::string("target")
-                                                    : "target " + std::to_string(i + 1);
-    legend.push_back({label, t.color, 0.0, 0.0, 0.0, Marker::ring_dot, 5.0});
+    legend.push_back({.label = target_name(input.targets, i),
+                      .color = t.color,
+                      .width_px = 0.0,
+                      .marker = Marker::ring_dot,
+                      .marker_px = 5.0});
   }
+}
+
+}  // namespace
+
+PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
+  if (input.log == nullptr) throw std::invalid_argument("render input has no log");
+  const StateLog& log = *input.log;
+  const ArmStyle st = ArmStyle::for_size(options.width, options.height);
+  PlotSpec spec{.width = options.width,
+                .height = options.height,
+                .title = input.scenario_name.empty()
+                             ? input.controller
+                             : input.scenario_name + " — " + input.controller,
+                .x_label = "x [m]",
+                .y_label = "y [m]",
+                .include = {{0.0, 0.0}},
+                .equal_aspect = true};
+  const int ghosts = log.frames() == 0 ? 0 : std::max(0, options.ghosts);
+  const double ghost_px = 0.7 * st.link_px;
+  add_ghosts(input, ghosts, ghost_px, spec);
+
+  std::vector<LegendEntry> legend;
+  if (!input.reference.empty()) {
+    spec.series.push_back(reference_series(input, st));
+    legend.push_back(line_entry(spec.series.back()));
+  }
+  Series path = endpoint_path(input, st);
+  legend.push_back(line_entry(path));
+  if (!path.points.empty()) {
+    Series start{.label = "start",
+                 .points = {path.points.front()},
+                 .color = palette::start,
+                 .width_px = 0.0,
+                 .marker = Marker::disk,
+                 .marker_px = 5.0};
+    spec.series.push_back(std::move(path));
+    legend.push_back({.label = start.label,
+                      .color = start.color,
+                      .width_px = 0.0,
+                      .marker = Marker::disk,
+                      .marker_px = start.marker_px});
+    spec.series.push_back(std::move(start));
+  }
+  add_target_marks(input, spec, legend);
   if (ghosts > 0)
-    legend.push_back({"arm poses",
-                      mix(palette::cycle(0), colors::white, 0.5 * (kGhostFirst + kGhostLast)),
-                      ghost_px});
+    legend.push_back(
+        {.label = "arm poses",
+         .color = mix(palette::cycle(0), colors::white, 0.5 * (kGhostFirst + kGhostLast)),
+         .width_px = ghost_px});
   spec.legend = std::move(legend);
   return spec;
 }

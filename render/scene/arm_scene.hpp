@@ -54,7 +54,8 @@ class Trail {
   std::vector<Vec2> points_;
 };
 
-/// Pixel sizes of the arm drawing, scaled with the image.
+/// Pixel sizes of the arm drawing: the first group scaled with the image by for_size, the rest
+/// fixed.
 struct ArmStyle {
   double link_px{10.0};    ///< capsule width of a link
   double joint_px{5.0};    ///< joint disk radius
@@ -66,6 +67,25 @@ struct ArmStyle {
   double font_px{13.0};    ///< caption and target labels
   double force_px{60.0};   ///< drawn length of the run's largest disturbance force
   double margin_px{28.0};  ///< around the fitted geometry
+  // Fixed sizes: for_size leaves these as they are.
+  double target_ring_px{2.0};         ///< stroke of a target's tolerance ring
+  double target_dot_px{2.0};          ///< radius of a target's centre dot
+  double target_label_gap_px{4.0};    ///< label beyond the tolerance ring's radius + stroke
+  double label_lookback_px{20.0};     ///< a target label points along the last this-many px
+                                      ///< of the reference before the target
+  double ground_px{1.5};              ///< width of the ground line under the base
+  double ground_overhang_px{4.0};     ///< ground line beyond each side of the base block
+  int hatches{5};                     ///< hatch strokes under the ground line (≥ 2)
+  double hatch_px{1.0};               ///< width of a hatch stroke
+  double reference_dot_px{3.0};       ///< radius of the ring at the current reference p_r(t)
+  double reference_dot_line_px{1.5};  ///< stroke of that ring
+  double force_line_px{3.0};          ///< shaft width of the disturbance arrow
+  double force_head_px{12.0};         ///< head length of the disturbance arrow
+  double force_label_gap_px{6.0};     ///< from the arrow's tip to its magnitude label
+  double caption_inset_px{8.0};       ///< caption box from the image's top and left edges
+  double caption_pad_x_px{8.0};       ///< caption text from the box's left (and right) edge
+  double caption_pad_y_px{6.0};       ///< caption text from the box's top and bottom edges
+  double caption_gap_px{6.0};         ///< free band below the caption box, above the arm view
   /// The style for a width × height image (the defaults at 640 × 480).
   static ArmStyle for_size(int width, int height);
 };

@@ -22,11 +22,15 @@ constexpr double kTickSlack = 1e-9;
 constexpr double kPlainLabelMin = 1e-3;
 constexpr double kPlainLabelMax = 1e5;
 
-constexpr double kOuterPad = 8.0;       // px around the whole plot
-constexpr double kTickLen = 4.0;        // px, tick marks outside the box
-constexpr double kTickGap = 3.0;        // px between a tick mark and its label
-constexpr double kLegendInset = 8.0;    // px between the legend and the axes box
-constexpr double kLegendSample = 28.0;  // px, length of a legend line sample
+constexpr double kOuterPad = 8.0;         // px around the whole plot
+constexpr double kTickLen = 4.0;          // px, tick marks outside the box
+constexpr double kTickGap = 3.0;          // px between a tick mark and its label
+constexpr double kLegendInset = 8.0;      // px between the legend and the axes box
+constexpr double kLegendSample = 28.0;    // px, length of a legend line sample
+constexpr double kLegendPadX = 8.0;       // px between the legend frame and its rows, left/right
+constexpr double kLegendPadTop = 6.0;     // px above the first legend row
+constexpr double kLegendPadBottom = 4.0;  // px below the last legend row
+constexpr double kLegendLabelGap = 6.0;   // px between a line sample and its label
 
 // Least pixels per tick interval (y labels are short and stacked; x labels sit side by side).
 constexpr double kYTickPx = 45.0;
@@ -238,18 +242,23 @@ namespace {
 
 // Items of one marker of `radius` px at pixel position p.
 void add_marker(Scene& scene, Marker marker, Vec2 p, double radius, Color color) {
+  const Ring ring{
+      .center = p, .radius_px = radius, .width_px = 1.5, .color = color, .space = Space::pixel};
   switch (marker) {
     case Marker::none:
       break;
     case Marker::disk:
-      scene.add(Disk{p, radius, color, Space::pixel});
+      scene.add(Disk{.center = p, .radius_px = radius, .color = color, .space = Space::pixel});
       break;
     case Marker::ring:
-      scene.add(Ring{p, radius, 0.0, 1.5, color, Space::pixel});
+      scene.add(ring);
       break;
     case Marker::ring_dot:
-      scene.add(Ring{p, radius, 0.0, 1.5, color, Space::pixel});
-      scene.add(Disk{p, std::max(1.5, radius * 0.3), color, Space::pixel});
+      scene.add(ring);
+      scene.add(Disk{.center = p,
+                     .radius_px = std::max(1.5, radius * 0.3),
+                     .color = color,
+                     .space = Space::pixel});
       break;
   }
 }
@@ -292,41 +301,52 @@ bool x_nondecreasing(const std::vector<Vec2>& pts) {
   return true;
 }
 
-}  // namespace
+// Grid and tick positions snap to pixel centres so one-pixel lines stay crisp.
+double snap(double v) {
+  return std::floor(v) + 0.5;
+}
 
-Scene plot_scene(const PlotSpec& spec, const TextMetrics& metrics, PlotLayout* layout_out) {
-  const PlotLayout L = plot_layout(spec, metrics);
-  if (layout_out) *layout_out = L;
-  const double f = spec.font_px, fl = 1.1 * f, ft = 1.3 * f;
-  Scene scene;
-  scene.width = spec.width;
-  scene.height = spec.height;
-  scene.background = colors::white;
-  if (spec.equal_aspect) scene.view = L.view();
+// A one-pixel line in pixel coordinates (grid lines, tick marks).
+Polyline pixel_line(std::vector<Vec2> points, Color color) {
+  return {.points = std::move(points), .width_px = 1.0, .color = color, .space = Space::pixel};
+}
 
-  // Grid and tick positions snap to pixel centres so one-pixel lines stay crisp.
-  const auto snap = [](double v) { return std::floor(v) + 0.5; };
-  if (spec.grid) {
-    for (const double x : L.x_ticks.values) {
-      const double px = snap(L.to_pixel({x, L.y_min}).x);
-      scene.add(Polyline{
-          {{px, L.box_min.y}, {px, L.box_max.y}}, 1.0, palette::grid, false, 0, 0, Space::pixel});
-    }
-    for (const double y : L.y_ticks.values) {
-      const double py = snap(L.to_pixel({L.x_min, y}).y);
-      scene.add(Polyline{
-          {{L.box_min.x, py}, {L.box_max.x, py}}, 1.0, palette::grid, false, 0, 0, Space::pixel});
-    }
+// A label in the axes colour (tick labels, exponents, axis labels).
+Text axis_text(Vec2 anchor, std::string text, double size_px, HAlign halign, VAlign valign) {
+  return {.anchor = anchor,
+          .text = std::move(text),
+          .size_px = size_px,
+          .color = palette::axis,
+          .halign = halign,
+          .valign = valign};
+}
+
+// Vertical grid lines at the x ticks, horizontal ones at the y ticks, across the axes box.
+void add_grid(Scene& scene, const PlotLayout& L) {
+  for (const double x : L.x_ticks.values) {
+    const double px = snap(L.to_pixel({x, L.y_min}).x);
+    scene.add(pixel_line({{px, L.box_min.y}, {px, L.box_max.y}}, palette::grid));
   }
-  std::vector<Vec2> mapped, thinned, occupied;
-  for (const Item& item : spec.underlay) {
+  for (const double y : L.y_ticks.values) {
+    const double py = snap(L.to_pixel({L.x_min, y}).y);
+    scene.add(pixel_line({{L.box_min.x, py}, {L.box_max.x, py}}, palette::grid));
+  }
+}
+
+// Underlay or overlay items as given; what they cover goes into `occupied`.
+void add_items(Scene& scene, const std::vector<Item>& items, std::vector<Vec2>& occupied) {
+  for (const Item& item : items) {
     scene.add(item);
     sample_item(item, scene.view, occupied);
   }
+}
 
-  // Series, mapped to pixels and thinned without changing the picture; the thinned points
-  // also score the legend positions.
-  for (const Series& s : spec.series) {
+// The series, mapped to pixels and thinned without changing the picture (per pixel column
+// when x never decreases, by distance otherwise); the drawn points go into `occupied`.
+void add_series(Scene& scene, const std::vector<Series>& series, const PlotLayout& L,
+                std::vector<Vec2>& occupied) {
+  std::vector<Vec2> mapped, thinned;
+  for (const Series& s : series) {
     mapped.clear();
     for (const Vec2& p : s.points)
       mapped.push_back(L.to_pixel(p));
@@ -336,7 +356,12 @@ Scene plot_scene(const PlotSpec& spec, const TextMetrics& metrics, PlotLayout* l
       else
         decimate_distance(mapped, 0.25, thinned);
       sample_polyline(thinned, 3.0, occupied);
-      scene.add(Polyline{thinned, s.width_px, s.color, false, s.dash_px, s.gap_px, Space::pixel});
+      scene.add(Polyline{.points = thinned,
+                         .width_px = s.width_px,
+                         .color = s.color,
+                         .dash_px = s.dash_px,
+                         .gap_px = s.gap_px,
+                         .space = Space::pixel});
     }
     if (s.marker != Marker::none)
       for (const Vec2& p : mapped) {
@@ -344,174 +369,158 @@ Scene plot_scene(const PlotSpec& spec, const TextMetrics& metrics, PlotLayout* l
         occupied.push_back(p);
       }
   }
-  for (const Item& item : spec.overlay) {
-    scene.add(item);
-    sample_item(item, scene.view, occupied);
-  }
+}
 
-  // Axes box, ticks and labels.
-  scene.add(Polyline{{L.box_min, {L.box_max.x, L.box_min.y}, L.box_max, {L.box_min.x, L.box_max.y}},
-                     1.0,
-                     palette::axis,
-                     true,
-                     0,
-                     0,
-                     Space::pixel});
+// The axes box, the tick marks outside it with their labels, and the "1eK" factor of axes
+// whose labels are scaled.
+void add_axes(Scene& scene, const PlotSpec& spec, const PlotLayout& L) {
+  const double f = spec.font_px;
+  scene.add(Polyline{
+      .points = {L.box_min, {L.box_max.x, L.box_min.y}, L.box_max, {L.box_min.x, L.box_max.y}},
+      .width_px = 1.0,
+      .color = palette::axis,
+      .closed = true,
+      .space = Space::pixel});
   for (std::size_t i = 0; i < L.x_ticks.values.size(); ++i) {
     const double px = snap(L.to_pixel({L.x_ticks.values[i], L.y_min}).x);
-    scene.add(Polyline{{{px, L.box_max.y}, {px, L.box_max.y + kTickLen}},
-                       1.0,
-                       palette::axis,
-                       false,
-                       0,
-                       0,
-                       Space::pixel});
-    scene.add(Text{{px, L.box_max.y + kTickLen + kTickGap},
-                   L.x_ticks.labels[i],
-                   f,
-                   palette::axis,
-                   HAlign::center,
-                   VAlign::top,
-                   false,
-                   false,
-                   Space::pixel});
+    scene.add(pixel_line({{px, L.box_max.y}, {px, L.box_max.y + kTickLen}}, palette::axis));
+    scene.add(axis_text({px, L.box_max.y + kTickLen + kTickGap}, L.x_ticks.labels[i], f,
+                        HAlign::center, VAlign::top));
   }
   for (std::size_t i = 0; i < L.y_ticks.values.size(); ++i) {
     const double py = snap(L.to_pixel({L.x_min, L.y_ticks.values[i]}).y);
-    scene.add(Polyline{{{L.box_min.x - kTickLen, py}, {L.box_min.x, py}},
-                       1.0,
-                       palette::axis,
-                       false,
-                       0,
-                       0,
-                       Space::pixel});
-    scene.add(Text{{L.box_min.x - kTickLen - kTickGap, py},
-                   L.y_ticks.labels[i],
-                   f,
-                   palette::axis,
-                   HAlign::right,
-                   VAlign::middle,
-                   false,
-                   false,
-                   Space::pixel});
+    scene.add(pixel_line({{L.box_min.x - kTickLen, py}, {L.box_min.x, py}}, palette::axis));
+    scene.add(axis_text({L.box_min.x - kTickLen - kTickGap, py}, L.y_ticks.labels[i], f,
+                        HAlign::right, VAlign::middle));
   }
   if (L.y_ticks.exponent != 0)
-    scene.add(Text{{L.box_min.x, L.box_min.y - 3.0},
-                   exponent_text(L.y_ticks.exponent),
-                   f,
-                   palette::axis,
-                   HAlign::left,
-                   VAlign::bottom,
-                   false,
-                   false,
-                   Space::pixel});
+    scene.add(axis_text({L.box_min.x, L.box_min.y - 3.0}, exponent_text(L.y_ticks.exponent), f,
+                        HAlign::left, VAlign::bottom));
   if (L.x_ticks.exponent != 0)
-    scene.add(Text{{L.box_max.x, spec.height - kOuterPad},
-                   exponent_text(L.x_ticks.exponent),
-                   f,
-                   palette::axis,
-                   HAlign::right,
-                   VAlign::bottom,
-                   false,
-                   false,
-                   Space::pixel});
+    scene.add(axis_text({L.box_max.x, spec.height - kOuterPad}, exponent_text(L.x_ticks.exponent),
+                        f, HAlign::right, VAlign::bottom));
+}
+
+// The x label centred under the box, the y label turned upright at the left edge, the bold
+// title centred at the top.
+void add_labels(Scene& scene, const PlotSpec& spec, const PlotLayout& L) {
+  const double fl = 1.1 * spec.font_px, ft = 1.3 * spec.font_px;
   const double cx = (L.box_min.x + L.box_max.x) / 2, cy = (L.box_min.y + L.box_max.y) / 2;
   if (!spec.x_label.empty())
-    scene.add(Text{{cx, spec.height - kOuterPad},
-                   spec.x_label,
-                   fl,
-                   palette::axis,
-                   HAlign::center,
-                   VAlign::bottom,
-                   false,
-                   false,
-                   Space::pixel});
-  if (!spec.y_label.empty())
-    scene.add(Text{{kOuterPad, cy},
-                   spec.y_label,
-                   fl,
-                   palette::axis,
-                   HAlign::center,
-                   VAlign::top,
-                   true,
-                   false,
-                   Space::pixel});
+    scene.add(
+        axis_text({cx, spec.height - kOuterPad}, spec.x_label, fl, HAlign::center, VAlign::bottom));
+  if (!spec.y_label.empty()) {
+    Text y = axis_text({kOuterPad, cy}, spec.y_label, fl, HAlign::center, VAlign::top);
+    y.rotate_90 = true;
+    scene.add(std::move(y));
+  }
   if (!spec.title.empty())
-    scene.add(Text{{spec.width / 2.0, kOuterPad},
-                   spec.title,
-                   ft,
-                   colors::black,
-                   HAlign::center,
-                   VAlign::top,
-                   false,
-                   true,
-                   Space::pixel});
+    scene.add(Text{.anchor = {spec.width / 2.0, kOuterPad},
+                   .text = spec.title,
+                   .size_px = ft,
+                   .color = colors::black,
+                   .halign = HAlign::center,
+                   .valign = VAlign::top,
+                   .bold = true});
+}
 
-  // Legend: the corner of the axes box that covers the fewest drawn points.
+// The legend's rows: spec.legend when given, else one per labelled series.
+std::vector<LegendEntry> legend_entries(const PlotSpec& spec) {
+  if (spec.legend) return *spec.legend;
   std::vector<LegendEntry> entries;
-  if (spec.legend) {
-    entries = *spec.legend;
-  } else {
-    for (const Series& s : spec.series)
-      if (!s.label.empty())
-        entries.push_back(
-            {s.label, s.color, s.width_px, s.dash_px, s.gap_px, s.marker, s.marker_px});
-  }
-  if (!entries.empty()) {
-    const double row = 1.5 * f;
-    double label_w = 0.0;
-    for (const LegendEntry& e : entries)
-      label_w = std::max(label_w, metrics.width(e.label, f));
-    const double w = 8.0 + kLegendSample + 6.0 + label_w + 8.0;
-    const double h = 6.0 + row * static_cast<double>(entries.size()) + 4.0;
-    const std::array<Vec2, 4> corners{{
-        {L.box_max.x - kLegendInset - w, L.box_min.y + kLegendInset},      // upper right
-        {L.box_min.x + kLegendInset, L.box_min.y + kLegendInset},          // upper left
-        {L.box_min.x + kLegendInset, L.box_max.y - kLegendInset - h},      // lower left
-        {L.box_max.x - kLegendInset - w, L.box_max.y - kLegendInset - h},  // lower right
-    }};
-    Vec2 best = corners[0];
-    long best_count = std::numeric_limits<long>::max();
-    for (const Vec2& c : corners) {
-      long count = 0;
-      for (const Vec2& p : occupied)
-        if (p.x >= c.x && p.x <= c.x + w && p.y >= c.y && p.y <= c.y + h) ++count;
-      if (count < best_count) {
-        best_count = count;
-        best = c;
-      }
-    }
-    const Vec2 o{std::floor(best.x) + 0.5, std::floor(best.y) + 0.5};
-    scene.add(Rect{o,
-                   {o.x + std::floor(w), o.y + std::floor(h)},
-                   colors::white,
-                   palette::legend_edge,
-                   1.0,
-                   Space::pixel});
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      const LegendEntry& e = entries[i];
-      const double y = o.y + 6.0 + row * (static_cast<double>(i) + 0.5);
-      const double x = o.x + 8.0;
-      if (e.width_px > 0.0)
-        scene.add(Polyline{{{x, y}, {x + kLegendSample, y}},
-                           e.width_px,
-                           e.color,
-                           false,
-                           e.dash_px,
-                           e.gap_px,
-                           Space::pixel});
-      add_marker(scene, e.marker, {x + kLegendSample / 2, y}, e.marker_px, e.color);
-      scene.add(Text{{x + kLegendSample + 6.0, y},
-                     e.label,
-                     f,
-                     palette::axis,
-                     HAlign::left,
-                     VAlign::middle,
-                     false,
-                     false,
-                     Space::pixel});
+  for (const Series& s : spec.series)
+    if (!s.label.empty())
+      entries.push_back({.label = s.label,
+                         .color = s.color,
+                         .width_px = s.width_px,
+                         .dash_px = s.dash_px,
+                         .gap_px = s.gap_px,
+                         .marker = s.marker,
+                         .marker_px = s.marker_px});
+  return entries;
+}
+
+// Top-left corner of a w × h legend: of the four inset corners of the axes box, the one whose
+// legend covers the fewest drawn points (ties: upper right, upper left, lower left, lower right).
+Vec2 legend_corner(const PlotLayout& L, double w, double h, const std::vector<Vec2>& occupied) {
+  const std::array<Vec2, 4> corners{{
+      {L.box_max.x - kLegendInset - w, L.box_min.y + kLegendInset},      // upper right
+      {L.box_min.x + kLegendInset, L.box_min.y + kLegendInset},          // upper left
+      {L.box_min.x + kLegendInset, L.box_max.y - kLegendInset - h},      // lower left
+      {L.box_max.x - kLegendInset - w, L.box_max.y - kLegendInset - h},  // lower right
+  }};
+  Vec2 best = corners[0];
+  long best_count = std::numeric_limits<long>::max();
+  for (const Vec2& c : corners) {
+    long count = 0;
+    for (const Vec2& p : occupied)
+      if (p.x >= c.x && p.x <= c.x + w && p.y >= c.y && p.y <= c.y + h) ++count;
+    if (count < best_count) {
+      best_count = count;
+      best = c;
     }
   }
+  return best;
+}
+
+// The legend: a white framed box of one row per entry (line sample and/or marker, then the
+// label) in the corner that hides the least of the plot.
+void add_legend(Scene& scene, const std::vector<LegendEntry>& entries, double f,
+                const PlotLayout& L, const TextMetrics& metrics,
+                const std::vector<Vec2>& occupied) {
+  const double row = 1.5 * f;
+  double label_w = 0.0;
+  for (const LegendEntry& e : entries)
+    label_w = std::max(label_w, metrics.width(e.label, f));
+  const double w = kLegendPadX + kLegendSample + kLegendLabelGap + label_w + kLegendPadX;
+  const double h = kLegendPadTop + row * static_cast<double>(entries.size()) + kLegendPadBottom;
+  const Vec2 corner = legend_corner(L, w, h, occupied);
+  const Vec2 o{snap(corner.x), snap(corner.y)};
+  scene.add(Rect{.min = o,
+                 .max = {o.x + std::floor(w), o.y + std::floor(h)},
+                 .fill = colors::white,
+                 .outline = palette::legend_edge,
+                 .outline_px = 1.0,
+                 .space = Space::pixel});
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const LegendEntry& e = entries[i];
+    const double y = o.y + kLegendPadTop + row * (static_cast<double>(i) + 0.5);
+    const double x = o.x + kLegendPadX;
+    if (e.width_px > 0.0)
+      scene.add(Polyline{.points = {{x, y}, {x + kLegendSample, y}},
+                         .width_px = e.width_px,
+                         .color = e.color,
+                         .dash_px = e.dash_px,
+                         .gap_px = e.gap_px,
+                         .space = Space::pixel});
+    add_marker(scene, e.marker, {x + kLegendSample / 2, y}, e.marker_px, e.color);
+    scene.add(axis_text({x + kLegendSample + kLegendLabelGap, y}, e.label, f, HAlign::left,
+                        VAlign::middle));
+  }
+}
+
+}  // namespace
+
+Scene plot_scene(const PlotSpec& spec, const TextMetrics& metrics, PlotLayout* layout_out) {
+  const PlotLayout L = plot_layout(spec, metrics);
+  if (layout_out) *layout_out = L;
+  Scene scene;
+  scene.width = spec.width;
+  scene.height = spec.height;
+  scene.background = colors::white;
+  if (spec.equal_aspect) scene.view = L.view();
+
+  // Bottom to top: grid, underlay, series, overlay, axes, labels, legend. What the underlay,
+  // series and overlay cover decides the legend's corner.
+  if (spec.grid) add_grid(scene, L);
+  std::vector<Vec2> occupied;
+  add_items(scene, spec.underlay, occupied);
+  add_series(scene, spec.series, L, occupied);
+  add_items(scene, spec.overlay, occupied);
+  add_axes(scene, spec, L);
+  add_labels(scene, spec, L);
+  const std::vector<LegendEntry> entries = legend_entries(spec);
+  if (!entries.empty()) add_legend(scene, entries, spec.font_px, L, metrics, occupied);
   return scene;
 }
 

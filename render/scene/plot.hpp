@@ -22,8 +22,8 @@ enum class Marker {
 
 /// One data series: a polyline through `points` (data coordinates) and/or a marker at each.
 struct Series {
-  std::string label;         ///< legend text; empty = no legend entry
-  std::vector<Vec2> points;  ///< data coordinates (x, y)
+  std::string label{};         ///< legend text; empty = no legend entry
+  std::vector<Vec2> points{};  ///< data coordinates (x, y)
   Color color{};
   double width_px{1.5};  ///< line width; 0 = markers only
   double dash_px{0.0};   ///< > 0: dashed line (dash_px drawn, gap_px skipped)
@@ -34,7 +34,7 @@ struct Series {
 
 /// One legend row: a line sample and/or a marker, then the label.
 struct LegendEntry {
-  std::string label;
+  std::string label{};
   Color color{};
   double width_px{1.5};  ///< 0 = no line sample
   double dash_px{0.0};
@@ -47,27 +47,27 @@ struct LegendEntry {
 struct PlotSpec {
   int width{640};
   int height{480};
-  std::string title;
-  std::string x_label;  ///< with the unit, e.g. "time [s]"
-  std::string y_label;
-  std::vector<Series> series;  ///< drawn in order
-  std::vector<Vec2> include;   ///< extra data points the axis ranges must contain
-  bool equal_aspect{false};    ///< one data unit is as long on both axes (x–y paths)
+  std::string title{};
+  std::string x_label{};  ///< with the unit, e.g. "time [s]"
+  std::string y_label{};
+  std::vector<Series> series{};  ///< drawn in order
+  std::vector<Vec2> include{};   ///< extra data points the axis ranges must contain
+  bool equal_aspect{false};      ///< one data unit is as long on both axes (x–y paths)
   bool grid{true};
   /// Legend rows; nullopt = one row per series with a label, in series order; empty = none.
-  std::optional<std::vector<LegendEntry>> legend;
+  std::optional<std::vector<LegendEntry>> legend{};
   /// World-space items (data coordinates, Space::world) drawn below resp. above the series.
   /// Only meaningful with equal_aspect, where the scene's View is the data-to-pixel mapping;
   /// their extent must be in `include` for the axes to contain them.
-  std::vector<Item> underlay;
-  std::vector<Item> overlay;
+  std::vector<Item> underlay{};
+  std::vector<Item> overlay{};
   double font_px{12.0};  ///< tick labels and legend; axis labels 1.1×, title 1.3× bold
 };
 
 /// Ticks of one axis.
 struct AxisTicks {
-  double step{1.0};            ///< 1, 2 or 5 × 10^k
-  std::vector<double> values;  ///< multiples of step inside the range, increasing
+  double step{1.0};              ///< 1, 2 or 5 × 10^k
+  std::vector<double> values{};  ///< multiples of step inside the range, increasing
   std::vector<std::string>
       labels;       ///< values / 10^exponent with as many decimals as the step needs
   int exponent{0};  ///< labels are scaled by 10^−exponent; ≠ 0 for very small or large values

@@ -17,7 +17,7 @@ namespace skelarm::render {
 struct TargetMark {
   Eigen::Vector2d pos{Eigen::Vector2d::Zero()};  ///< centre (m)
   double tolerance{0.02};                        ///< m, radius of the tolerance ring
-  std::string label;                             ///< may be empty
+  std::string label{};                           ///< may be empty
   Color color{colors::purple};                   ///< ring, dot and label colour
 };
 
@@ -28,11 +28,11 @@ struct RenderInput {
   ArmModel arm{default_two_link_arm()};  ///< the plant (for FK and link geometry)
   /// Task-space reference p_r(t) at each log frame's time (same length as the log), or empty
   /// when the task has none.
-  std::vector<Eigen::Vector2d> reference;
-  std::vector<TargetMark> targets;  ///< reaching targets (several for multi-target tasks)
-  std::string scenario_name;        ///< shown in titles; may be empty
-  std::string controller;           ///< e.g. "computed_torque"
-  std::vector<double> tau_max;      ///< per joint; empty = unbounded
+  std::vector<Eigen::Vector2d> reference{};
+  std::vector<TargetMark> targets{};  ///< reaching targets (several for multi-target tasks)
+  std::string scenario_name{};        ///< shown in titles; may be empty
+  std::string controller{};           ///< e.g. "computed_torque"
+  std::vector<double> tau_max{};      ///< per joint; empty = unbounded
 };
 
 /// The render settings the scenes depend on (image size, frame rate, what a frame shows).

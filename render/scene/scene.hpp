@@ -79,7 +79,7 @@ View fit_view(const Box& world, int width, int height, double margin_px);
 /// A thick polyline with round caps and round joins. Two points make a segment (a capsule when
 /// wide). dash_px > 0 makes it dashed: dash_px drawn, gap_px skipped, along the arc length.
 struct Polyline {
-  std::vector<Vec2> points;
+  std::vector<Vec2> points{};
   double width_px{2.0};
   Color color{};
   bool closed{false};
@@ -125,7 +125,7 @@ struct Arrow {
 struct Rect {
   Vec2 min{}, max{};
   Color fill{};
-  std::optional<Color> outline;
+  std::optional<Color> outline{};
   double outline_px{1.0};
   Space space{Space::pixel};
   bool operator==(const Rect&) const = default;
@@ -139,7 +139,7 @@ enum class VAlign { top, middle, baseline, bottom };
 /// counter-clockwise (y-axis labels); alignment then applies in the rotated frame.
 struct Text {
   Vec2 anchor{};
-  std::string text;
+  std::string text{};
   double size_px{14.0};
   Color color{};
   HAlign halign{HAlign::left};
@@ -158,7 +158,7 @@ struct Scene {
   int height{480};
   Color background{colors::white};
   View view{};
-  std::vector<Item> items;
+  std::vector<Item> items{};
 
   void add(Item item) { items.push_back(std::move(item)); }
 };
