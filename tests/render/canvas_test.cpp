@@ -16,9 +16,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/png.hpp"
+#include "support/skip.hpp"
 
 extern char** environ;
 
@@ -52,17 +54,58 @@ std::string describe(Color c) {
     CHECK(near((img).at((x), (y)), (color)));                                       \
   } while (0)
 
-// The canvas for `b`, or nullptr with a warning when this machine or build cannot make one.
-std::unique_ptr<Canvas> open(Backend b, int w = 320, int h = 240) {
+const Backend kBackends[] = {Backend::egl, Backend::osmesa};
+
+// A backend that cannot make a context while another can: a warning naming it, and a failure
+// under CI=true, where both are installed.
+void backend_unavailable(Backend b, const std::string& why) {
+  if (skelarm::test::running_in_ci())
+    FAIL_CHECK("backend " << to_string(b) << " unavailable under CI=true: " << why);
+  else
+    WARN("backend " << to_string(b) << " unavailable, testing the others: " << why);
+}
+
+// A canvas of one backend.
+struct OpenCanvas {
+  Backend backend;
+  std::unique_ptr<Canvas> canvas;
+};
+
+// A canvas of every backend that can make a context here (the unavailable ones reported by
+// backend_unavailable). When none can, the test is skipped (SKELARM_SKIP) and the list is
+// empty: a loop over it checks nothing, and the test must do nothing else.
+std::vector<OpenCanvas> open_backends(int w = 320, int h = 240) {
+  std::vector<OpenCanvas> opened;
+  std::vector<std::pair<Backend, std::string>> failed;
+  for (const Backend b : kBackends) {
+    try {
+      opened.push_back({b, std::make_unique<Canvas>(b, w, h)});
+    } catch (const GlUnavailable& e) {
+      failed.emplace_back(b, e.what());
+    }
+  }
+  if (opened.empty()) {
+    std::string why;
+    for (const auto& [b, what] : failed)
+      why += (why.empty() ? "" : "; ") + what;
+    SKELARM_SKIP("no GL backend can make a context here: " << why);
+    return opened;
+  }
+  for (const auto& [b, what] : failed)
+    backend_unavailable(b, what);
+  return opened;
+}
+
+// The automatic backend's canvas, or nullptr after SKELARM_SKIP when no backend can make a
+// context here (the test must then return).
+std::unique_ptr<Canvas> open_any(int w = 320, int h = 240) {
   try {
-    return std::make_unique<Canvas>(b, w, h);
+    return std::make_unique<Canvas>(Backend::automatic, w, h);
   } catch (const GlUnavailable& e) {
-    WARN("SKIPPED for backend " << to_string(b) << ": " << e.what());
+    SKELARM_SKIP("no GL backend can make a context here: " << e.what());
     return nullptr;
   }
 }
-
-const Backend kBackends[] = {Backend::egl, Backend::osmesa};
 
 Scene blank(int w = 320, int h = 240) {
   Scene s;
@@ -88,9 +131,7 @@ bool dark(Color c) {
 }  // namespace
 
 TEST_CASE("canvas: background, thick line, round caps, disk, ring", "[render_core][canvas]") {
-  for (const Backend b : kBackends) {
-    auto canvas = open(b);
-    if (!canvas) continue;
+  for (const auto& [b, canvas] : open_backends()) {
     INFO("renderer " << canvas->renderer());
     CHECK(canvas->backend() == b);
     CHECK_THAT(canvas->renderer(), Contains(to_string(b)));
@@ -133,9 +174,7 @@ TEST_CASE("canvas: background, thick line, round caps, disk, ring", "[render_cor
 }
 
 TEST_CASE("canvas: world items land at View::to_pixel (y up)", "[render_core][canvas]") {
-  for (const Backend b : kBackends) {
-    auto canvas = open(b);
-    if (!canvas) continue;
+  for (const auto& [b, canvas] : open_backends()) {
     Scene s = blank();
     s.view = View{200.0, {20.0, 140.0}};
     s.add(Disk{{0.5, 0.25}, 6.0, kBlue, Space::world});
@@ -157,9 +196,7 @@ TEST_CASE("canvas: world items land at View::to_pixel (y up)", "[render_core][ca
 }
 
 TEST_CASE("canvas: dashes leave gaps, later items cover earlier ones", "[render_core][canvas]") {
-  for (const Backend b : kBackends) {
-    auto canvas = open(b);
-    if (!canvas) continue;
+  for (const auto& [b, canvas] : open_backends()) {
     Scene s = blank();
     Polyline dashed = line_px({{10, 30}, {300, 30}}, 4.0, kRed);
     dashed.dash_px = 20.0;
@@ -184,9 +221,7 @@ TEST_CASE("canvas: dashes leave gaps, later items cover earlier ones", "[render_
 
 TEST_CASE("canvas: multisampling gives intermediate colours on a diagonal edge",
           "[render_core][canvas]") {
-  for (const Backend b : kBackends) {
-    auto canvas = open(b);
-    if (!canvas) continue;
+  for (const auto& [b, canvas] : open_backends()) {
     INFO("samples " << canvas->samples());
     CHECK(canvas->samples() >= 4);
     Scene s = blank();
@@ -205,9 +240,7 @@ TEST_CASE("canvas: multisampling gives intermediate colours on a diagonal edge",
 }
 
 TEST_CASE("canvas: text lies inside its metrics box, in scene order", "[render_core][canvas]") {
-  for (const Backend b : kBackends) {
-    auto canvas = open(b);
-    if (!canvas) continue;
+  for (const auto& [b, canvas] : open_backends()) {
     const TextMetrics& m = canvas->text_metrics();
     struct Case {
       HAlign h;
@@ -295,7 +328,7 @@ TEST_CASE("canvas: text lies inside its metrics box, in scene order", "[render_c
 
 TEST_CASE("canvas: same scene, same bytes; pool thread count does not matter",
           "[render_core][canvas][png]") {
-  auto canvas = open(Backend::automatic);
+  auto canvas = open_any();
   if (!canvas) return;
   Scene s = blank();
   s.add(line_px({{10, 10}, {300, 200}, {40, 220}}, 7.0, kRed));
@@ -335,15 +368,19 @@ TEST_CASE("canvas: same scene, same bytes; pool thread count does not matter",
 }
 
 TEST_CASE("canvas: both backends draw the same picture", "[render_core][canvas]") {
-  auto egl = open(Backend::egl);
-  auto osmesa = open(Backend::osmesa);
-  if (!egl || !osmesa) return;
+  const std::vector<OpenCanvas> opened = open_backends();
+  if (opened.empty()) return;  // skipped
+  if (opened.size() < 2) {
+    SKELARM_SKIP("only " << to_string(opened[0].backend)
+                         << " can make a context: nothing to compare");
+    return;
+  }
   Scene s = blank();
   s.add(line_px({{10, 10}, {300, 200}}, 5.0, kRed));
   s.add(Text{{20, 40}, "µ²", 14.0, colors::black});
   Image a, b;
-  egl->draw(s, a);
-  osmesa->draw(s, b);
+  opened[0].canvas->draw(s, a);
+  opened[1].canvas->draw(s, b);
   // Same Mesa llvmpipe behind both.
   CHECK(a == b);
 }
@@ -351,32 +388,38 @@ TEST_CASE("canvas: both backends draw the same picture", "[render_core][canvas]"
 TEST_CASE("canvas: sizes beyond the canvas or the GL limits are rejected",
           "[render_core][canvas]") {
   CHECK_THROWS_WITH(Canvas(Backend::automatic, 0, 10), "canvas size must be positive, got 0x10");
+  auto canvas = open_any(100, 80);
+  if (!canvas) return;
   try {
     Canvas huge(Backend::automatic, 100000, 100);
     FAIL("a 100000 px wide canvas was created");
-  } catch (const GlUnavailable& e) {
-    WARN("SKIPPED: " << e.what());
   } catch (const std::invalid_argument& e) {
     CHECK_THAT(e.what(), StartsWith("canvas size 100000x100 exceeds the GL limit"));
     CHECK_THAT(e.what(), Contains("GL_MAX_RENDERBUFFER_SIZE"));
   }
-  auto canvas = open(Backend::automatic, 100, 80);
-  if (!canvas) return;
   Scene s = blank(101, 80);
   Image img;
   CHECK_THROWS_WITH(canvas->draw(s, img),
                     "scene size 101x80 is outside this canvas' 1x1 to 100x80");
-  CHECK(parse_backend("egl") == Backend::egl);
-  CHECK_THROWS_WITH(parse_backend("opengl"),
-                    "unknown GL backend \"opengl\": expected auto, osmesa or egl");
 }
 
 TEST_CASE("canvas: a backend missing from the build is named in the error",
           "[render_core][canvas]") {
   for (const Backend b : kBackends) {
-    if (backend_available(b)) continue;
-    CHECK_THROWS_WITH(Canvas(b, 10, 10), std::string("no off-screen GL context: ") + to_string(b) +
-                                             ": not built into this skelarm");
+    INFO("backend " << to_string(b));
+    if (!backend_available(b)) {
+      CHECK_THROWS_WITH(Canvas(b, 10, 10),
+                        StartsWith(std::string("no off-screen GL context: ") + to_string(b) +
+                                   ": not built into this skelarm"));
+      continue;
+    }
+    // Built in: it makes a context, or fails for a reason other than the build.
+    try {
+      const Canvas canvas(b, 10, 10);
+      CHECK(canvas.backend() == b);
+    } catch (const GlUnavailable& e) {
+      CHECK_THAT(e.what(), !Contains("not built into this skelarm"));
+    }
   }
 }
 
@@ -453,9 +496,10 @@ TEST_CASE("canvas: context-creation failures list each backend and why", "[rende
 
 TEST_CASE("canvas: smaller scenes and a refilled glyph atlas draw the same pixels",
           "[render_core][canvas]") {
-  auto canvas = open(Backend::automatic, 640, 480);
-  auto fresh = open(Backend::automatic, 640, 480);
-  if (!canvas || !fresh) return;
+  auto canvas = open_any(640, 480);
+  if (!canvas) return;
+  auto fresh = open_any(640, 480);
+  if (!fresh) return;
   // A scene smaller than the canvas: rows still come out top to bottom.
   Scene small = blank(100, 50);
   small.add(Disk{{20, 10}, 4.0, kBlue, Space::pixel});

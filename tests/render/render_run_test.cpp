@@ -103,6 +103,17 @@ bool have_reference_log() {
   return false;
 }
 
+// Whether a GL context can be made here; when not, the test is skipped (SKELARM_SKIP).
+bool have_gl() {
+  try {
+    const Canvas probe(Backend::automatic, 16, 16);
+    return true;
+  } catch (const GlUnavailable& e) {
+    SKELARM_SKIP("no GL context for render_run: " << e.what());
+    return false;
+  }
+}
+
 // Dark pixels along the four edges of a plot's axes box, as a fraction of the edge pixels.
 double axes_darkness(const Image& img, const PlotLayout& L) {
   long n = 0, d = 0;
@@ -120,7 +131,7 @@ double axes_darkness(const Image& img, const PlotLayout& L) {
 }  // namespace
 
 TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run]") {
-  if (!have_reference_log()) return;
+  if (!have_reference_log() || !have_gl()) return;
   const ReachFixture fx = ReachFixture::load();
   TempDir dir("render_run");
   RenderOptions opt;  // 640×480, 30 fps
@@ -209,7 +220,7 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
 }
 
 TEST_CASE("render_run is deterministic and counts frames by fps", "[render_run]") {
-  if (!have_reference_log()) return;
+  if (!have_reference_log() || !have_gl()) return;
   const ReachFixture fx = ReachFixture::load();
   TempDir a("render_det_a"), b("render_det_b");
   RenderOptions opt;
@@ -274,6 +285,7 @@ TEST_CASE("render_run --video pipes frames to ffmpeg or says it is missing", "[r
       SKELARM_SKIP("ffmpeg not installed: video test skipped");
       return;
     }
+    if (!have_gl()) return;
     const RenderResult r = render_run(fx.input, opt, dir.path);
     CHECK(r.frames == 61);
     REQUIRE(fs::exists(*opt.video));
