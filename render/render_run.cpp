@@ -17,7 +17,8 @@
 #include <string_view>
 #include <system_error>
 
-#include "render/scene/arm_scene.hpp"
+#include "render/scene/frame_sequence.hpp"
+#include "render/scene/path_plot.hpp"
 #include "render/scene/plot.hpp"
 #include "render/scene/run_plots.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "render/canvas.hpp"
 #include "render/png.hpp"
-#include "render/scene/arm_scene.hpp"
+#include "render/scene/frame_sequence.hpp"
 #include "render/scene/render_input.hpp"
 
 namespace skelarm::render {

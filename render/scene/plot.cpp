@@ -46,10 +46,6 @@ double scaled(double m, int e) {
   return e < 0 ? m / pow10(-e) : m * pow10(e);
 }
 
-double text_height(const TextMetrics& m, double size) {
-  return m.ascent(size) + m.descent(size);
-}
-
 }  // namespace
 
 AxisTicks nice_ticks(double lo, double hi, int max_ticks) {
@@ -178,12 +174,12 @@ PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
   for (int pass = 0; pass < 3; ++pass) {
     fit_ranges_and_ticks();
     double top = kOuterPad + 4.0;
-    if (!spec.title.empty()) top += text_height(metrics, ft) + 6.0;
-    if (L.y_ticks.exponent != 0) top += text_height(metrics, f) + 2.0;
-    double bottom = kOuterPad + text_height(metrics, f) + kTickLen + kTickGap;
-    if (!spec.x_label.empty()) bottom += text_height(metrics, fl) + 4.0;
+    if (!spec.title.empty()) top += metrics.line_height(ft) + 6.0;
+    if (L.y_ticks.exponent != 0) top += metrics.line_height(f) + 2.0;
+    double bottom = kOuterPad + metrics.line_height(f) + kTickLen + kTickGap;
+    if (!spec.x_label.empty()) bottom += metrics.line_height(fl) + 4.0;
     double left = kOuterPad + max_label_width(L.y_ticks, metrics, f) + kTickLen + kTickGap;
-    if (!spec.y_label.empty()) left += text_height(metrics, fl) + 6.0;
+    if (!spec.y_label.empty()) left += metrics.line_height(fl) + 6.0;
     const double last_x =
         L.x_ticks.labels.empty() ? 0.0 : metrics.width(L.x_ticks.labels.back(), f);
     const double right = std::max(kOuterPad + 4.0, last_x / 2 + 4.0);

@@ -35,6 +35,11 @@ struct RenderInput {
   std::vector<double> tau_max{};      ///< per joint; empty = unbounded
 };
 
+/// A world point of the scene from an Eigen 2-vector (m).
+inline Vec2 to_vec2(const Eigen::Vector2d& p) {
+  return {p.x(), p.y()};
+}
+
 /// The render settings the scenes depend on (image size, frame rate, what a frame shows).
 struct SceneOptions {
   int width{640};        ///< image width (px)

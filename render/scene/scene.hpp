@@ -170,9 +170,12 @@ class TextMetrics {
   virtual ~TextMetrics() = default;
   /// Advance width of `text` at `size_px`, in pixels.
   virtual double width(std::string_view text, double size_px, bool bold = false) const = 0;
-  /// Ascent above the baseline and descent below it (positive), in pixels, at `size_px`.
+  /// Ascent above the baseline (positive), in pixels, at `size_px`.
   virtual double ascent(double size_px) const = 0;
+  /// Descent below the baseline (positive), in pixels, at `size_px`.
   virtual double descent(double size_px) const = 0;
+  /// Ascent plus descent: the height of a line of text at `size_px`, in pixels.
+  double line_height(double size_px) const { return ascent(size_px) + descent(size_px); }
 };
 
 /// Fixed-pitch estimate (0.6 em per code point, ascent 0.76 em, descent 0.24 em): scene tests

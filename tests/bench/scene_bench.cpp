@@ -6,7 +6,8 @@
 
 #include "engine/io/scenario.hpp"
 #include "engine/io/scenario_file.hpp"
-#include "render/scene/arm_scene.hpp"
+#include "render/scene/frame_sequence.hpp"
+#include "render/scene/path_plot.hpp"
 #include "render/scene/plot.hpp"
 #include "render/scene/run_plots.hpp"
 

@@ -16,16 +16,7 @@
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using namespace skelarm::render;
-
-namespace {
-
-// Pixel positions are sums and products of a few doubles of magnitude ≤ 1e3.
-constexpr double kPixelTol = 1e-9;
-constexpr std::uint64_t kSeed = 20240605;
-
-using skelarm::render::test::items_of;
-
-}  // namespace
+using namespace skelarm::render::test;
 
 TEST_CASE("nice_ticks picks 1-2-5 steps with clean labels", "[scene]") {
   SECTION("[0, 2]") {

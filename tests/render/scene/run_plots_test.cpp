@@ -15,10 +15,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using namespace skelarm;
 using namespace skelarm::render;
-using skelarm::render::test::input_for;
-using skelarm::render::test::line_reference;
-using skelarm::render::test::make_log;
-using skelarm::render::test::q2;
+using namespace skelarm::render::test;
 
 TEST_CASE("run plots: joint error, endpoint error, torque bounds, MPC time", "[scene]") {
   const ArmModel arm = default_two_link_arm();

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <variant>
 #include <vector>
@@ -23,6 +24,16 @@ std::vector<const T*> items_of(const Scene& s) {
     if (const T* p = std::get_if<T>(&i)) out.push_back(p);
   return out;
 }
+
+/// Pixel positions: sums and products of a few doubles of magnitude ≤ 1e3 (metres times a
+/// scale of a few hundred).
+inline constexpr double kPixelTol = 1e-9;
+/// FK of a 2-link arm: a few products and sums of O(1) terms.
+inline constexpr double kFkTol = 1e-12;
+/// Seed of the randomised scene tests.
+inline constexpr std::uint64_t kSeed = 20240605;
+/// Text measurement without a font file.
+inline const ApproxTextMetrics kMetrics;
 
 /// Step of the synthetic logs (s).
 inline constexpr double kDt = 0.002;

@@ -10,18 +10,12 @@
 #include <vector>
 
 #include "render/scene/palette.hpp"
+#include "scene_support.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using namespace skelarm::render;
-
-namespace {
-
-// Pixel positions are sums and products of a few doubles of magnitude ≤ 1e3.
-constexpr double kPixelTol = 1e-9;
-constexpr std::uint64_t kSeed = 20240605;
-
-}  // namespace
+using namespace skelarm::render::test;
 
 TEST_CASE("mix blends per channel with rounding", "[scene]") {
   const Color c{10, 100, 250};

@@ -1,81 +1,29 @@
-// Tests of render/scene/arm_scene.cpp: frame times, interpolation, the animation frame scene
-// and path.png's plot. No GL.
+// Tests of render/scene/frame_scene.cpp: what an animation frame shows and where (links,
+// centres of mass, view, trail, reference, force arrow, caption) and storage reuse. No GL.
+
+#include "render/scene/frame_scene.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
-#include "scene_support.hpp"
 
 #include "engine/model/kinematics.hpp"
 #include "engine/sim/state_log.hpp"
-#include "render/scene/arm_scene.hpp"
+#include "render/scene/frame_sequence.hpp"
 #include "render/scene/palette.hpp"
-#include "render/scene/run_plots.hpp"
+#include "scene_support.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using namespace skelarm;
 using namespace skelarm::render;
-
-namespace {
-
-// FK of a 2-link arm: a few products and sums of O(1) terms.
-constexpr double kFkTol = 1e-12;
-// Pixel positions: products of metres and a scale of a few hundred.
-constexpr double kPixelTol = 1e-9;
-const ApproxTextMetrics kMetrics;
-
-using skelarm::render::test::input_for;
-using skelarm::render::test::items_of;
-using skelarm::render::test::line_reference;
-using skelarm::render::test::make_log;
-using skelarm::render::test::q2;
-
-}  // namespace
-
-TEST_CASE("frame_times: every log frame at the log rate, t0 + j/fps below it", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log = make_log(arm, 2.0, [](double) { return q2(0, 0); });
-  REQUIRE(log.frames() == 1001);
-  const std::vector<double> all = frame_times(log.time(), 500.0);
-  CHECK(all == log.time());
-  CHECK(frame_times(log.time(), 1000.0) == log.time());
-  const std::vector<double> t30 = frame_times(log.time(), 30.0);
-  REQUIRE(t30.size() == 61);
-  CHECK(t30.front() == 0.0);
-  CHECK_THAT(t30[30], WithinAbs(1.0, 1e-15));
-  CHECK_THAT(t30.back(), WithinAbs(2.0, 1e-15));
-  CHECK(frame_times({0.5}, 30.0) == std::vector<double>{0.5});
-  CHECK_THROWS_WITH(frame_times(log.time(), 0.0), "fps must be a positive number, got 0");
-}
-
-TEST_CASE("the state between two log frames is interpolated linearly", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log = make_log(arm, 0.1, [](double t) { return q2(t * t, -3 * t); });
-  const int qi = log.index("q");
-  const std::vector<double>& t = log.time();
-  const double mid = 0.25 * t[10] + 0.75 * t[11];
-  const TimeCursor c = locate(t, mid, 3);
-  CHECK(c.k == 10);
-  CHECK_THAT(c.a, WithinAbs(0.75, 1e-9));
-  Eigen::VectorXd q(2);
-  interpolate_row(log, qi, c, q);
-  const Eigen::VectorXd want = 0.25 * log.at(qi, 10) + 0.75 * log.at(qi, 11);
-  CHECK_THAT(q[0], WithinAbs(want[0], 1e-15));
-  CHECK_THAT(q[1], WithinAbs(want[1], 1e-15));
-  // held outside the log
-  interpolate_row(log, qi, locate(t, 5.0), q);
-  CHECK(q == Eigen::VectorXd(log.at(qi, log.frames() - 1)));
-  interpolate_row(log, qi, locate(t, -1.0), q);
-  CHECK(q == Eigen::VectorXd(log.at(qi, 0)));
-}
+using namespace skelarm::render::test;
 
 TEST_CASE("a frame draws each link as a capsule between its FK joints", "[scene]") {
   const ArmModel arm = default_two_link_arm();
@@ -258,22 +206,6 @@ TEST_CASE("the trail has one point per frame so far and the reference is dashed"
   }
 }
 
-TEST_CASE("Trail thins points closer than min_px and keeps the newest", "[scene]") {
-  View v;
-  v.scale = 100.0;  // 1 cm = 1 px
-  Trail t(v, 0.5);
-  t.add({0.0, 0.0});
-  t.add({0.001, 0.0});  // 0.1 px
-  t.add({0.002, 0.0});
-  CHECK(t.points().size() == 2);
-  CHECK(t.points().back() == Vec2{0.002, 0.0});
-  t.add({0.1, 0.0});  // replaces the too-close (0.002, 0)
-  t.add({0.2, 0.0});
-  CHECK(t.points().size() == 3);
-  CHECK(std::vector<Vec2>(t.points().begin(), t.points().end()) ==
-        std::vector<Vec2>{{0.0, 0.0}, {0.1, 0.0}, {0.2, 0.0}});
-}
-
 TEST_CASE("the disturbance arrow appears only under a force and points along it", "[scene]") {
   const ArmModel arm = default_two_link_arm();
   const Eigen::Vector2d force(3.0, -4.0);
@@ -357,96 +289,4 @@ TEST_CASE("steady-state frames reuse the scene's storage", "[scene]") {
   const Vec2* data = ref->points.data();
   seq.build(2, scene);
   CHECK(std::get_if<Polyline>(&scene.items[0])->points.data() == data);
-}
-
-TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log =
-      make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.1 * t, 1.0 - 0.2 * t); });
-  RenderInput in = input_for(log);
-  in.reference = line_reference(log, arm);
-  in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
-  SceneOptions opt;
-  opt.ghosts = 4;
-  const PlotSpec spec = path_plot_spec(in, opt);
-  CHECK(spec.equal_aspect);
-  CHECK(spec.x_label == "x [m]");
-  CHECK(spec.y_label == "y [m]");
-  CHECK_THAT(spec.title, Contains("reach") && Contains("computed_torque"));
-  REQUIRE(spec.legend);
-  std::vector<std::string> labels;
-  for (const LegendEntry& e : *spec.legend)
-    labels.push_back(e.label);
-  CHECK(labels ==
-        std::vector<std::string>{"reference", "endpoint path", "start", "target", "arm poses"});
-
-  // ghosts: 4 poses × 2 links, light tints of the link colours, first and last pose included
-  std::vector<const Polyline*> ghosts;
-  for (const Item& i : spec.underlay)
-    if (const Polyline* p = std::get_if<Polyline>(&i)) ghosts.push_back(p);
-  REQUIRE(ghosts.size() == 8);
-  for (std::size_t g = 0; g < ghosts.size(); ++g) {
-    const Color base = palette::cycle(static_cast<int>(g % 2));
-    const Color c = ghosts[g]->color;
-    CHECK(c != base);
-    CHECK((c.r >= base.r && c.g >= base.g && c.b >= base.b));
-  }
-  const Eigen::Vector2d first_tip = endpoint_position(arm, q2(0.6, 1.0));
-  const double t_end = log.time().back();
-  const Eigen::Vector2d last_tip = endpoint_position(arm, q2(0.6 + 0.1 * t_end, 1.0 - 0.2 * t_end));
-  CHECK_THAT(ghosts[1]->points[1].x, WithinAbs(first_tip.x(), kFkTol));
-  CHECK_THAT(ghosts[7]->points[1].y, WithinAbs(last_tip.y(), kFkTol));
-
-  // the endpoint path is FK of every logged q; the start marker at its first point
-  const auto path = std::find_if(spec.series.begin(), spec.series.end(),
-                                 [](const Series& s) { return s.label == "endpoint path"; });
-  REQUIRE(path != spec.series.end());
-  CHECK(path->points.size() == log.frames());
-  const auto start = std::find_if(spec.series.begin(), spec.series.end(),
-                                  [](const Series& s) { return s.label == "start"; });
-  REQUIRE(start != spec.series.end());
-  CHECK(start->points == std::vector<Vec2>{{first_tip.x(), first_tip.y()}});
-  // the target ring in world units
-  bool ring = false;
-  for (const Item& i : spec.overlay)
-    if (const Ring* r = std::get_if<Ring>(&i)) ring = ring || r->radius_world == 0.02;
-  CHECK(ring);
-
-  // and the drawn plot contains the ring and every ghost
-  PlotLayout L;
-  const Scene scene = plot_scene(spec, ApproxTextMetrics{}, &L);
-  CHECK(L.x_min <= 0.55 - 0.02);
-  CHECK(L.y_max >= 1.21 + 0.02);
-  CHECK(L.x_min <= 0.0);  // the base
-}
-
-TEST_CASE("a one-frame log still gives a frame, a path plot and plots", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log = make_log(arm, 0.0, [](double) { return q2(0.3, 0.3); });
-  REQUIRE(log.frames() == 1);
-  RenderInput in = input_for(log);
-  SceneOptions opt;
-  FrameSequence seq(in, opt, kMetrics);
-  REQUIRE(seq.times().size() == 1);
-  Scene scene;
-  seq.build(0, scene);
-  CHECK_FALSE(scene.items.empty());
-  const Scene path = plot_scene(path_plot_spec(in, opt), kMetrics);
-  CHECK_FALSE(path.items.empty());
-  for (const RunPlot& p : run_plots(in, 320, 240))
-    CHECK_FALSE(plot_scene(p.spec, kMetrics).items.empty());
-}
-
-TEST_CASE("bad render input is rejected with a message", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, 0.3); });
-  RenderInput in = input_for(log);
-  in.reference.resize(3);
-  CHECK_THROWS_WITH(FrameSequence(in, SceneOptions{}, kMetrics),
-                    "the reference has 3 points but the log has 51 frames");
-  const ArmModel three(0.0, {Link{}, Link{}, Link{}});
-  RenderInput wrong = input_for(log);
-  wrong.arm = three;
-  CHECK_THROWS_WITH(FrameSequence(wrong, SceneOptions{}, kMetrics),
-                    "the log's q has 2 columns but the arm has 3 joints");
 }

@@ -1,58 +1,18 @@
 #pragma once
-/// @file Scenes of a run's arm: the animation frames (base, links, joints, centres of mass,
-/// targets, reference path, trail, disturbance arrow, caption) and the path.png plot. Plain
-/// data out, no GL (the canvas draws them).
+/// @file One animation frame of a run's arm as a scene: base, links, joints, centres of mass,
+/// targets, reference path, trail, disturbance arrow and caption. Plain data out, no GL.
 
 #include <Eigen/Core>
-#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "engine/model/kinematics.hpp"
-#include "render/scene/plot.hpp"
 #include "render/scene/render_input.hpp"
 #include "render/scene/scene.hpp"
 
 namespace skelarm::render {
-
-/// Frame times at `fps` frames per simulated second over the log's span: t_j = t_0 + j / fps
-/// for j = 0 … floor((t_end − t_0)·fps + 1e-9); every log frame's time instead when
-/// fps ≥ 1 / (median log step).
-std::vector<double> frame_times(const std::vector<double>& log_time, double fps);
-
-/// Where time t falls in a log: between frames k and k + 1 with weight a ∈ [0, 1] on frame
-/// k + 1. Before the first frame a = 0 at k = 0; after the last, frame k + 1 is the last with a
-/// = 1.
-struct TimeCursor {
-  std::size_t k{0};
-  double a{0.0};
-};
-
-/// Locate t in increasing `times` (≥ 1 entry). `hint` (a previous cursor's k) makes in-order
-/// lookups O(1).
-TimeCursor locate(const std::vector<double>& times, double t, std::size_t hint = 0);
-
-/// Linear interpolation of channel `channel` of `log` at cursor c, into out (size max(width, 1)).
-void interpolate_row(const StateLog& log, int channel, TimeCursor c,
-                     Eigen::Ref<Eigen::VectorXd> out);
-
-/// The endpoint trail of an animation: positions appended frame by frame, thinned so that
-/// consecutive kept points are at least `min_px` apart on screen (the newest point is always
-/// the last), which keeps long runs at every log frame from redrawing thousands of points.
-class Trail {
- public:
-  Trail(View view, double min_px) : view_(view), min_px_(min_px) {}
-  void clear() { points_.clear(); }
-  void add(Vec2 world);
-  std::span<const Vec2> points() const { return points_; }
-
- private:
-  View view_;
-  double min_px_;
-  std::vector<Vec2> points_;
-};
 
 /// Pixel sizes of the arm drawing: the first group scaled with the image by for_size, the rest
 /// fixed.
@@ -132,49 +92,13 @@ View frame_view(const Box& extent, int width, int height, const ArmStyle& style,
 std::string frame_caption(double time, const std::string& controller,
                           std::optional<double> error_m);
 
+/// Target i's label in `out` (storage reused): its own label, else "target" (one target) or
+/// "target <i+1>".
+void target_label(const std::vector<TargetMark>& targets, std::size_t i, std::string& out);
+
 /// Build one frame into `scene`, reusing its items' storage when the previous content came from
 /// this function (steady-state frames then allocate nothing).
 void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const FrameState& state,
                        const TextMetrics& metrics, Scene& scene);
-
-/// A run's animation: frame times, interpolation of the log and the fixed setup.
-class FrameSequence {
- public:
-  /// Throws std::invalid_argument when the log is missing, has no frames, or its q does not
-  /// match the arm.
-  /// `input` and `metrics` are referenced, not copied: they must outlive the sequence.
-  FrameSequence(const RenderInput& input, const SceneOptions& options, const TextMetrics& metrics);
-  FrameSequence(const RenderInput&&, const SceneOptions&, const TextMetrics&) = delete;
-  FrameSequence(const RenderInput&, const SceneOptions&, const TextMetrics&&) = delete;
-  const std::vector<double>& times() const { return times_; }
-  const FrameSetup& setup() const { return setup_; }
-  /// Build frame j. In-order calls extend the trail; any other j rebuilds it from frame 0.
-  void build(std::size_t j, Scene& scene);
-  /// The interpolated joint angles of the last built frame.
-  const Eigen::VectorXd& q() const { return q_; }
-  /// Endpoint error of the last built frame (nullopt without reference and targets).
-  std::optional<double> error() const { return error_; }
-
- private:
-  void state_at(double t);
-
-  const RenderInput* input_;
-  const TextMetrics* metrics_;
-  FrameSetup setup_;
-  std::vector<double> times_;
-  int q_channel_{-1}, f_channel_{-1};
-  TimeCursor cursor_{};
-  Eigen::VectorXd q_, f_;
-  Kinematics kin_;
-  Trail trail_;
-  long last_{-1};
-  FrameState state_{};
-  std::optional<double> error_;
-};
-
-/// path.png: endpoint path against the reference (equal aspect, metres), start and target
-/// markers with tolerance rings, `options.ghosts` ghosted poses evenly spaced in time, legend
-/// and title "scenario — controller".
-PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options);
 
 }  // namespace skelarm::render

@@ -1,0 +1,111 @@
+// Tests of render/scene/frame_sequence.cpp: frame times, interpolation, the trail, one-frame
+// logs and bad input. No GL.
+
+#include "render/scene/frame_sequence.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/model/kinematics.hpp"
+#include "engine/sim/state_log.hpp"
+#include "render/scene/palette.hpp"
+#include "render/scene/path_plot.hpp"
+#include "render/scene/run_plots.hpp"
+#include "scene_support.hpp"
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using namespace skelarm;
+using namespace skelarm::render;
+using namespace skelarm::render::test;
+
+TEST_CASE("frame_times: every log frame at the log rate, t0 + j/fps below it", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 2.0, [](double) { return q2(0, 0); });
+  REQUIRE(log.frames() == 1001);
+  const std::vector<double> all = frame_times(log.time(), 500.0);
+  CHECK(all == log.time());
+  CHECK(frame_times(log.time(), 1000.0) == log.time());
+  const std::vector<double> t30 = frame_times(log.time(), 30.0);
+  REQUIRE(t30.size() == 61);
+  CHECK(t30.front() == 0.0);
+  CHECK_THAT(t30[30], WithinAbs(1.0, 1e-15));
+  CHECK_THAT(t30.back(), WithinAbs(2.0, 1e-15));
+  CHECK(frame_times({0.5}, 30.0) == std::vector<double>{0.5});
+  CHECK_THROWS_WITH(frame_times(log.time(), 0.0), "fps must be a positive number, got 0");
+}
+
+TEST_CASE("the state between two log frames is interpolated linearly", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.1, [](double t) { return q2(t * t, -3 * t); });
+  const int qi = log.index("q");
+  const std::vector<double>& t = log.time();
+  const double mid = 0.25 * t[10] + 0.75 * t[11];
+  const TimeCursor c = locate(t, mid, 3);
+  CHECK(c.k == 10);
+  CHECK_THAT(c.a, WithinAbs(0.75, 1e-9));
+  Eigen::VectorXd q(2);
+  interpolate_row(log, qi, c, q);
+  const Eigen::VectorXd want = 0.25 * log.at(qi, 10) + 0.75 * log.at(qi, 11);
+  CHECK_THAT(q[0], WithinAbs(want[0], 1e-15));
+  CHECK_THAT(q[1], WithinAbs(want[1], 1e-15));
+  // held outside the log
+  interpolate_row(log, qi, locate(t, 5.0), q);
+  CHECK(q == Eigen::VectorXd(log.at(qi, log.frames() - 1)));
+  interpolate_row(log, qi, locate(t, -1.0), q);
+  CHECK(q == Eigen::VectorXd(log.at(qi, 0)));
+}
+
+TEST_CASE("Trail thins points closer than min_px and keeps the newest", "[scene]") {
+  View v;
+  v.scale = 100.0;  // 1 cm = 1 px
+  Trail t(v, 0.5);
+  t.add({0.0, 0.0});
+  t.add({0.001, 0.0});  // 0.1 px
+  t.add({0.002, 0.0});
+  CHECK(t.points().size() == 2);
+  CHECK(t.points().back() == Vec2{0.002, 0.0});
+  t.add({0.1, 0.0});  // replaces the too-close (0.002, 0)
+  t.add({0.2, 0.0});
+  CHECK(t.points().size() == 3);
+  CHECK(std::vector<Vec2>(t.points().begin(), t.points().end()) ==
+        std::vector<Vec2>{{0.0, 0.0}, {0.1, 0.0}, {0.2, 0.0}});
+}
+
+TEST_CASE("a one-frame log still gives a frame, a path plot and plots", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.0, [](double) { return q2(0.3, 0.3); });
+  REQUIRE(log.frames() == 1);
+  RenderInput in = input_for(log);
+  SceneOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  REQUIRE(seq.times().size() == 1);
+  Scene scene;
+  seq.build(0, scene);
+  CHECK_FALSE(scene.items.empty());
+  const Scene path = plot_scene(path_plot_spec(in, opt), kMetrics);
+  CHECK_FALSE(path.items.empty());
+  for (const RunPlot& p : run_plots(in, 320, 240))
+    CHECK_FALSE(plot_scene(p.spec, kMetrics).items.empty());
+}
+
+TEST_CASE("bad render input is rejected with a message", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.1, [](double) { return q2(0.3, 0.3); });
+  RenderInput in = input_for(log);
+  in.reference.resize(3);
+  CHECK_THROWS_WITH(FrameSequence(in, SceneOptions{}, kMetrics),
+                    "the reference has 3 points but the log has 51 frames");
+  const ArmModel three(0.0, {Link{}, Link{}, Link{}});
+  RenderInput wrong = input_for(log);
+  wrong.arm = three;
+  CHECK_THROWS_WITH(FrameSequence(wrong, SceneOptions{}, kMetrics),
+                    "the log's q has 2 columns but the arm has 3 joints");
+}
