@@ -20,7 +20,8 @@ struct PngOptions {
 /// Encode `image` as an 8-bit RGB PNG. Same image and options → same bytes.
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
 /// Write a PNG file (throws std::runtime_error naming the file on failure).
-void write_png(const Image& image, const std::filesystem::path& file, const PngOptions& options = {});
+void write_png(const Image& image, const std::filesystem::path& file,
+               const PngOptions& options = {});
 /// Read an 8-bit RGB or RGBA PNG (alpha dropped); throws std::runtime_error naming the file.
 Image read_png(const std::filesystem::path& file);
 

@@ -29,13 +29,13 @@ struct RenderOptions : SceneOptions {
 
 /// What was written and what it cost.
 struct RenderResult {
-  long frames{0};
+  long frames{0};  ///< animation frames drawn (0 without frames and video)
   std::vector<std::filesystem::path> files;  ///< relative to the output folder, in write order
   std::string renderer;                      ///< Canvas::renderer()
   double scene_seconds{0.0};                 ///< building scenes (CPU)
   CanvasTimings canvas;                      ///< draw / read-back
   double encode_seconds{0.0};                ///< PNG encode + write (summed over threads)
-  double wall_seconds{0.0};
+  double wall_seconds{0.0};                  ///< the whole render_run call
 };
 
 /// Render everything into `out` (frames/, path.png, plots/). Throws GlUnavailable when no GL

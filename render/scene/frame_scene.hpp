@@ -52,17 +52,17 @@ struct ArmStyle {
 
 /// What every frame of a run shares: one fixed view, the whole reference path, the targets.
 struct FrameSetup {
-  int width{640};
-  int height{480};
-  View view{};
-  ArmStyle style{};
-  std::vector<Vec2> reference;  ///< the whole task reference path (world), thinned
-  std::vector<TargetMark> targets;
+  int width{640};                   ///< image width (px)
+  int height{480};                  ///< image height (px)
+  View view{};                      ///< one world-to-pixel mapping for every frame
+  ArmStyle style{};                 ///< pixel sizes for this image size
+  std::vector<Vec2> reference;      ///< the whole task reference path (world), thinned
+  std::vector<TargetMark> targets;  ///< reaching targets with their rings
   /// Per target: unit pixel direction from its centre to its label (missing = straight down).
   std::vector<Vec2> label_dirs;
-  std::string controller;
-  bool show_com{false};
-  bool trail{true};
+  std::string controller;   ///< named in the caption
+  bool show_com{false};     ///< mark each link's centre of mass
+  bool trail{true};         ///< draw the endpoint's trail
   double force_scale{0.0};  ///< world metres drawn per newton of disturbance force
 };
 

@@ -25,8 +25,8 @@ std::vector<double> frame_times(const std::vector<double>& log_time, double fps)
 /// k + 1. Before the first frame a = 0 at k = 0; after the last, frame k + 1 is the last with a
 /// = 1.
 struct TimeCursor {
-  std::size_t k{0};
-  double a{0.0};
+  std::size_t k{0};  ///< frame before t
+  double a{0.0};     ///< weight of frame k + 1
 };
 
 /// Locate t in increasing `times` (≥ 1 entry). `hint` (a previous cursor's k) makes in-order
@@ -42,9 +42,13 @@ void interpolate_row(const StateLog& log, int channel, TimeCursor c,
 /// the last), which keeps long runs at every log frame from redrawing thousands of points.
 class Trail {
  public:
+  /// A trail thinned to `min_px` under `view`.
   Trail(View view, double min_px) : view_(view), min_px_(min_px) {}
+  /// Forget every point.
   void clear() { points_.clear(); }
+  /// Append the newest endpoint position (world).
   void add(Vec2 world);
+  /// The kept points, oldest first.
   std::span<const Vec2> points() const { return points_; }
 
  private:
@@ -62,7 +66,9 @@ class FrameSequence {
   FrameSequence(const RenderInput& input, const SceneOptions& options, const TextMetrics& metrics);
   FrameSequence(const RenderInput&&, const SceneOptions&, const TextMetrics&) = delete;
   FrameSequence(const RenderInput&, const SceneOptions&, const TextMetrics&&) = delete;
+  /// Time of each frame (s), from frame_times.
   const std::vector<double>& times() const { return times_; }
+  /// What every frame shares.
   const FrameSetup& setup() const { return setup_; }
   /// Build frame j. In-order calls extend the trail; any other j rebuilds it from frame 0.
   void build(std::size_t j, Scene& scene);

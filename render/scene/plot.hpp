@@ -22,38 +22,38 @@ enum class Marker {
 
 /// One data series: a polyline through `points` (data coordinates) and/or a marker at each.
 struct Series {
-  std::string label{};         ///< legend text; empty = no legend entry
-  std::vector<Vec2> points{};  ///< data coordinates (x, y)
-  Color color{};
-  double width_px{1.5};  ///< line width; 0 = markers only
-  double dash_px{0.0};   ///< > 0: dashed line (dash_px drawn, gap_px skipped)
-  double gap_px{0.0};
-  Marker marker{Marker::none};
-  double marker_px{4.0};  ///< marker radius (px)
+  std::string label{};          ///< legend text; empty = no legend entry
+  std::vector<Vec2> points{};   ///< data coordinates (x, y)
+  Color color{};                ///< line and marker colour
+  double width_px{1.5};         ///< line width; 0 = markers only
+  double dash_px{0.0};          ///< > 0: dashed line (dash_px drawn, gap_px skipped)
+  double gap_px{0.0};           ///< gap between dashes (px)
+  Marker marker{Marker::none};  ///< marker drawn at each point
+  double marker_px{4.0};        ///< marker radius (px)
 };
 
 /// One legend row: a line sample and/or a marker, then the label.
 struct LegendEntry {
-  std::string label{};
-  Color color{};
-  double width_px{1.5};  ///< 0 = no line sample
-  double dash_px{0.0};
-  double gap_px{0.0};
-  Marker marker{Marker::none};
-  double marker_px{4.0};
+  std::string label{};          ///< the row's text
+  Color color{};                ///< sample and marker colour
+  double width_px{1.5};         ///< 0 = no line sample
+  double dash_px{0.0};          ///< > 0: dashed sample (px)
+  double gap_px{0.0};           ///< gap between dashes (px)
+  Marker marker{Marker::none};  ///< marker in the middle of the sample
+  double marker_px{4.0};        ///< marker radius (px)
 };
 
 /// Everything a plot shows.
 struct PlotSpec {
-  int width{640};
-  int height{480};
-  std::string title{};
-  std::string x_label{};  ///< with the unit, e.g. "time [s]"
-  std::string y_label{};
+  int width{640};                ///< image width (px)
+  int height{480};               ///< image height (px)
+  std::string title{};           ///< bold, centred at the top; empty = none
+  std::string x_label{};         ///< with the unit, e.g. "time [s]"
+  std::string y_label{};         ///< with the unit, turned upright
   std::vector<Series> series{};  ///< drawn in order
   std::vector<Vec2> include{};   ///< extra data points the axis ranges must contain
   bool equal_aspect{false};      ///< one data unit is as long on both axes (x–y paths)
-  bool grid{true};
+  bool grid{true};               ///< grid lines at the ticks
   /// Legend rows; nullopt = one row per series with a label, in series order; empty = none.
   std::optional<std::vector<LegendEntry>> legend{};
   /// World-space items (data coordinates, Space::world) drawn below resp. above the series.

@@ -12,8 +12,8 @@ namespace skelarm::render {
 
 /// One plot of a run and the file it goes to (relative to the output folder).
 struct RunPlot {
-  std::filesystem::path file{};
-  PlotSpec spec{};
+  std::filesystem::path file{};  ///< e.g. "plots/torque.png"
+  PlotSpec spec{};               ///< what the plot shows
 };
 
 /// The plots a run has, in this order: plots/joint_error.png (channel `error`, else
