@@ -13,18 +13,19 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/scenario.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/io/scenario.hpp"
-#include "render/arm_scene.hpp"
 #include "render/canvas.hpp"
-#include "render/palette.hpp"
 #include "render/png.hpp"
 #include "render/render_run.hpp"
-#include "render/run_plots.hpp"
-#include "test_support.hpp"
+#include "render/scene/frame_sequence.hpp"
+#include "render/scene/palette.hpp"
+#include "render/scene/path_plot.hpp"
+#include "render/scene/run_plots.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 using namespace skelarm;
 using namespace skelarm::render;
@@ -103,6 +104,17 @@ bool have_reference_log() {
   return false;
 }
 
+// Whether a GL context can be made here; when not, the test is skipped (SKELARM_SKIP).
+bool have_gl() {
+  try {
+    const Canvas probe(Backend::automatic, 16, 16);
+    return true;
+  } catch (const GlUnavailable& e) {
+    SKELARM_SKIP("no GL context for render_run: " << e.what());
+    return false;
+  }
+}
+
 // Dark pixels along the four edges of a plot's axes box, as a fraction of the edge pixels.
 double axes_darkness(const Image& img, const PlotLayout& L) {
   long n = 0, d = 0;
@@ -120,7 +132,7 @@ double axes_darkness(const Image& img, const PlotLayout& L) {
 }  // namespace
 
 TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run]") {
-  if (!have_reference_log()) return;
+  if (!have_reference_log() || !have_gl()) return;
   const ReachFixture fx = ReachFixture::load();
   TempDir dir("render_run");
   RenderOptions opt;  // 640×480, 30 fps
@@ -209,7 +221,7 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
 }
 
 TEST_CASE("render_run is deterministic and counts frames by fps", "[render_run]") {
-  if (!have_reference_log()) return;
+  if (!have_reference_log() || !have_gl()) return;
   const ReachFixture fx = ReachFixture::load();
   TempDir a("render_det_a"), b("render_det_b");
   RenderOptions opt;
@@ -274,6 +286,7 @@ TEST_CASE("render_run --video pipes frames to ffmpeg or says it is missing", "[r
       SKELARM_SKIP("ffmpeg not installed: video test skipped");
       return;
     }
+    if (!have_gl()) return;
     const RenderResult r = render_run(fx.input, opt, dir.path);
     CHECK(r.frames == 61);
     REQUIRE(fs::exists(*opt.video));
