@@ -326,7 +326,7 @@ TEST_CASE("canvas: text lies inside its metrics box, in scene order", "[render_c
   }
 }
 
-TEST_CASE("canvas: same scene, same bytes; pool thread count does not matter",
+TEST_CASE("canvas: same scene, same bytes, whatever the pool's thread count",
           "[render_core][canvas][png]") {
   auto canvas = open_any();
   if (!canvas) return;
