@@ -250,7 +250,7 @@ TEST_CASE("inverse dynamics derivatives allocate nothing", "[nomalloc]") {
     INFO("n = " << n);
     REQUIRE(allocations == 0);
     REQUIRE(dtau_dq.allFinite());
-    REQUIRE(dtau_dv.cwiseAbs().maxCoeff() > 0.0);  // the velocity terms are there
+    REQUIRE(dtau_dq.cwiseAbs().maxCoeff() > 0.0);  // gravity and the push depend on q
   }
 }
 
