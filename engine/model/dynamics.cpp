@@ -138,7 +138,7 @@ void rnea(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Scalar>
           const VecRefT<Scalar>& dq, const VecRefT<Scalar>& ddq, const Eigen::Vector2d& g,
           std::span<const PointForce> external, Eigen::Ref<VectorT<Scalar>> tau) {
   assert(tau.size() == model.dof());
-  forward_kinematics_all<Scalar>(model, kin, q, dq, ddq);
+  forward_kinematics_for_dynamics<Scalar>(model, kin, q, dq, ddq);
   backward_pass<Scalar>(model, kin, g, external, tau);
 }
 

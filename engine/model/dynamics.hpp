@@ -40,7 +40,8 @@ struct Workspace {
 };
 
 /// τ = ID(q, q̇, q̈) by recursive Newton–Euler on any scalar (double, or Dual for its
-/// derivatives) under gravity g, with external forces; the kinematics stay in `kin`. The one
+/// derivatives) under gravity g, with external forces; the kinematics of
+/// forward_kinematics_for_dynamics stay in `kin`. The one
 /// RNEA behind inverse_dynamics, bias and inverse_dynamics_derivatives.
 template <class Scalar>
 void rnea(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Scalar>& q,

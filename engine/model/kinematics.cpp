@@ -9,7 +9,10 @@ namespace skelarm {
 
 namespace {
 
-enum class Level { position, velocity, acceleration };
+// position: θ, joint and COM positions. velocity: + ω and the linear velocities.
+// acceleration: + α and the linear accelerations. dynamics: what RNEA and CRBA read — all of
+// acceleration but the COM positions and the linear velocities.
+enum class Level { position, velocity, acceleration, dynamics };
 
 // One pass from base to tip; the level decides how many derivatives are propagated. The
 // scalar is double for the simulation and Dual for the derivatives of inverse dynamics.
@@ -21,11 +24,13 @@ void propagate(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Sc
   assert(q.size() == n);
   assert(dq == nullptr || dq->size() == n);
   assert(ddq == nullptr || ddq->size() == n);
+  constexpr bool linear_velocity = level == Level::velocity || level == Level::acceleration;
+  constexpr bool accelerations = level == Level::acceleration || level == Level::dynamics;
   Scalar th = 0, w = 0, a = 0;
   Vec2 p(model.base_length(), 0.0), v = Vec2::Zero(), acc = Vec2::Zero();
   kin.joint_pos.col(0) = p;
-  if constexpr (level != Level::position) kin.joint_vel.col(0).setZero();
-  if constexpr (level == Level::acceleration) kin.joint_acc.col(0).setZero();
+  if constexpr (linear_velocity) kin.joint_vel.col(0).setZero();
+  if constexpr (accelerations) kin.joint_acc.col(0).setZero();
   for (int i = 0; i < n; ++i) {
     const Link& link = model.link(i);
     th += q[i];
@@ -36,22 +41,23 @@ void propagate(const ArmModel& model, KinematicsT<Scalar>& kin, const VecRefT<Sc
     const Vec2 d = link.length * u;
     kin.theta[i] = th;
     kin.com_offset.col(i) = rc;
-    kin.com_pos.col(i) = p + rc;
+    if constexpr (level != Level::dynamics) kin.com_pos.col(i) = p + rc;
     p += d;
     kin.joint_pos.col(i + 1) = p;
-    if constexpr (level != Level::position) {
-      w += (*dq)[i];
-      kin.omega[i] = w;
-      // v_point = v_joint + ω·perp(r)
-      kin.com_vel.col(i) = v + w * perp(rc);
-      if constexpr (level == Level::acceleration) {
-        a += (*ddq)[i];
-        kin.alpha[i] = a;
-        // a_point = a_joint + α·perp(r) − ω²·r
-        kin.com_acc.col(i) = acc + a * perp(rc) - w * w * rc;
-        acc += a * perp(d) - w * w * d;
-        kin.joint_acc.col(i + 1) = acc;
-      }
+    if constexpr (level == Level::position) continue;
+    w += (*dq)[i];
+    kin.omega[i] = w;
+    // v_point = v_joint + ω·perp(r)
+    if constexpr (linear_velocity) kin.com_vel.col(i) = v + w * perp(rc);
+    if constexpr (accelerations) {
+      a += (*ddq)[i];
+      kin.alpha[i] = a;
+      // a_point = a_joint + α·perp(r) − ω²·r
+      kin.com_acc.col(i) = acc + a * perp(rc) - w * w * rc;
+      acc += a * perp(d) - w * w * d;
+      kin.joint_acc.col(i + 1) = acc;
+    }
+    if constexpr (linear_velocity) {
       v += w * perp(d);
       kin.joint_vel.col(i + 1) = v;
     }
@@ -74,17 +80,17 @@ void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q,
 }
 
 template <class Scalar>
-void forward_kinematics_all(const ArmModel& model, KinematicsT<Scalar>& kin,
-                            const VecRefT<Scalar>& q, const VecRefT<Scalar>& dq,
-                            const VecRefT<Scalar>& ddq) {
-  propagate<Level::acceleration>(model, kin, q, &dq, &ddq);
+void forward_kinematics_for_dynamics(const ArmModel& model, KinematicsT<Scalar>& kin,
+                                     const VecRefT<Scalar>& q, const VecRefT<Scalar>& dq,
+                                     const VecRefT<Scalar>& ddq) {
+  propagate<Level::dynamics>(model, kin, q, &dq, &ddq);
 }
 
-template void forward_kinematics_all<double>(const ArmModel&, Kinematics&, const VecRef&,
-                                             const VecRef&, const VecRef&);
-template void forward_kinematics_all<Dual>(const ArmModel&, KinematicsT<Dual>&,
-                                           const VecRefT<Dual>&, const VecRefT<Dual>&,
-                                           const VecRefT<Dual>&);
+template void forward_kinematics_for_dynamics<double>(const ArmModel&, Kinematics&, const VecRef&,
+                                                      const VecRef&, const VecRef&);
+template void forward_kinematics_for_dynamics<Dual>(const ArmModel&, KinematicsT<Dual>&,
+                                                    const VecRefT<Dual>&, const VecRefT<Dual>&,
+                                                    const VecRefT<Dual>&);
 
 Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q) {
   Eigen::Vector2d p(model.base_length(), 0.0);

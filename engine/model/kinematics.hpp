@@ -55,12 +55,13 @@ struct KinematicsT {
 /// The kinematics the simulation uses.
 using Kinematics = KinematicsT<double>;
 
-/// Positions, velocities and accelerations on any scalar: the one base-to-tip recursion behind
-/// the forward_kinematics overloads, instantiated for double and Dual.
+/// What the dynamics read, on any scalar (double, Dual): θ, joint positions, COM offsets, ω, α
+/// and the linear accelerations — not com_pos, com_vel or joint_vel, which RNEA and CRBA do
+/// not use. The same base-to-tip recursion as forward_kinematics.
 template <class Scalar>
-void forward_kinematics_all(const ArmModel& model, KinematicsT<Scalar>& kin,
-                            const VecRefT<Scalar>& q, const VecRefT<Scalar>& dq,
-                            const VecRefT<Scalar>& ddq);
+void forward_kinematics_for_dynamics(const ArmModel& model, KinematicsT<Scalar>& kin,
+                                     const VecRefT<Scalar>& q, const VecRefT<Scalar>& dq,
+                                     const VecRefT<Scalar>& ddq);
 
 /// Positions only (theta, joint_pos, com_pos, com_offset).
 void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q);
