@@ -157,13 +157,13 @@ MetricsInput metrics_input(const Scenario& s, const BuiltRun& built, const Contr
   MetricsInput in{.log = run.log, .arm = built.plant};
   in.task = built.task.get();
   if (std::optional<TargetSpec> t = active_target(s)) in.target = ReachTarget{t->pos, t->tolerance};
-  if (s.controller.type == ControllerType::mpc) in.tau_max = s.controller.tau_max;
-  if (s.task.conversion == Conversion::ik && built.ik_health.samples > 0) in.ik = built.ik_health;
+  in.tau_max = torque_bound(s.controller);
+  if (!uses_resolved_rate(s.task) && built.ik_health.samples > 0) in.ik = built.ik_health;
   in.status = run.status;
   in.reason = run.reason;
   in.diverged_at = run.diverged_at;
-  in.controller = to_string(s.controller.type);
-  in.task_name = to_string(s.task.type);
+  in.controller = to_string(s.controller.type());
+  in.task_name = to_string(s.task.type());
   in.duration = s.task.duration;
   in.dt = s.simulator.dt;
   if (context.scenario.empty()) context.scenario = s.name;

@@ -7,16 +7,17 @@
 #include <Eigen/Core>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "cli_values.hpp"
 #include "commands.hpp"
-#include "engine/model/arm_model.hpp"
-#include "engine/model/ik.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/ik.hpp"
 #include "run_command.hpp"
 #include "run_subcommands.hpp"
 
@@ -119,25 +120,22 @@ int ik_command(const IkArgs& a, const CLI::App& sub) {
   return code != kExitOk ? code : (result.success ? kExitOk : kExitFailed);
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "skelarm: planar N-link robot-arm simulator. Units are SI and radians on the command "
-      "line; degrees only in TOML files.\nWith no arguments, runs the built-in default scenario "
-      "(scenarios/reach.toml) into ./out/reach/.",
-      "skelarm"};
+void describe_program(CLI::App& app) {
   app.set_version_flag("--version", SKELARM_VERSION);
   app.require_subcommand(0, 1);
   app.footer(
       "Examples:\n"
       "  skelarm run scenarios/reach.toml --out out/reach\n"
-      "  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml --out out/cmp\n"
+      "  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml --out "
+      "out/cmp\n"
       "  skelarm render out/reach/run.sklog.npz --fps 500 --video out/reach/reach.mp4\n"
       "  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
       "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n"
       "Exit codes: 0 success, 1 finished but failed, 2 bad input or usage, 3 output not written.");
+}
 
-  InspectArgs ia;
+CLI::App* add_inspect(CLI::App& app, InspectArgs& ia) {
   CLI::App* inspect = app.add_subcommand(
       "inspect", "Kinematics and dynamics of the arm at one state, as one JSON object");
   inspect->add_option("ROBOT", ia.robot, "robot or scenario TOML file ([skeleton] section)")
@@ -159,10 +157,10 @@ int run(int argc, char** argv) {
       "Example:\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2 --tau=1,0 --gravity=0,-9.81\n"
       "Negative values: --q=-0.1,0.2 (or --q -0.1,0.2).");
+  return inspect;
+}
 
-  const std::function<int()> run_chosen = add_run_subcommands(app);
-
-  IkArgs ka;
+CLI::App* add_ik(CLI::App& app, IkArgs& ka) {
   CLI::App* ik = app.add_subcommand("ik", "One inverse-kinematics solve for the endpoint, as JSON");
   ik->add_option("ROBOT", ka.robot, "robot or scenario TOML file ([skeleton] section)")
       ->type_name("FILE")
@@ -183,7 +181,12 @@ int run(int argc, char** argv) {
       "Example:\n"
       "  skelarm ik reach.toml --target=0.55,1.21 --q0=0.6,1.0 --method=lm_sugihara\n"
       "Exit code 1 when the solve did not succeed (the JSON is printed either way).");
+  return ik;
+}
 
+/// app.parse; a parse error becomes a UsageError pointing at the subcommand's help. Returns
+/// the exit code of --help / --version, or nullopt to go on.
+std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -194,6 +197,23 @@ int run(int argc, char** argv) {
       if (sub->parsed()) help = "skelarm " + sub->get_name() + " --help";
     throw UsageError(one_line(e.what()) + " (see '" + help + "')");
   }
+  return std::nullopt;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "skelarm: planar N-link robot-arm simulator. Units are SI and radians on the command "
+      "line; degrees only in TOML files.\nWith no arguments, runs the built-in default scenario "
+      "(scenarios/reach.toml) into ./out/reach/.",
+      "skelarm"};
+  describe_program(app);
+  // Registered in the order --help lists them.
+  InspectArgs ia;
+  CLI::App* inspect = add_inspect(app, ia);
+  const std::function<int()> run_chosen = add_run_subcommands(app);
+  IkArgs ka;
+  CLI::App* ik = add_ik(app, ka);
+  if (const std::optional<int> code = parse(app, argc, argv)) return *code;
 
   if (inspect->parsed()) return inspect_command(ia, *inspect);
   if (ik->parsed()) return ik_command(ka, *ik);

@@ -101,13 +101,13 @@ RunFacts run_facts(const LoadedScenario& loaded, const StateLog& log) {
   const BuiltRun built = build_loaded(loaded);
 
   RunFacts f{log.arm ? *log.arm : built.plant, built.task, {}, active_target(s), {}, {}, built.ik_health};
-  if (s.task.type == TaskType::multi_target_reaching)
-    f.targets = s.task.targets;
+  if (const auto* multi = std::get_if<MultiTargetReachingTaskSpec>(&s.task.settings))
+    f.targets = multi->targets;
   else if (f.target)
     f.targets.push_back(*f.target);
-  if (!s.controller.tau_max.empty())
+  if (const std::vector<double> tau_max = torque_bound(s.controller); !tau_max.empty())
     f.tau_max = [&] {
-      const Eigen::VectorXd v = expand_gain("tau_max", s.controller.tau_max, f.arm.dof());
+      const Eigen::VectorXd v = expand_gain("tau_max", tau_max, f.arm.dof());
       return std::vector<double>(v.data(), v.data() + v.size());
     }();
 
@@ -142,7 +142,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     in.reference = facts.reference;
     for (const TargetSpec& t : facts.targets) in.targets.push_back(target_mark(t));
     in.scenario_name = s.name;
-    in.controller = loaded.log_only ? log.producer : to_string(s.controller.type);
+    in.controller = loaded.log_only ? log.producer : to_string(s.controller.type());
     in.tau_max = facts.tau_max;
     render::RenderOptions ro = settings;
     const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
@@ -173,14 +173,14 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     in.task = facts.task.get();
     if (facts.target) in.target = report::ReachTarget{facts.target->pos, facts.target->tolerance};
     in.tau_max = facts.tau_max;
-    if (facts.task && s.task.conversion == Conversion::ik) in.ik = facts.ik;
+    if (facts.task && !uses_resolved_rate(s.task)) in.ik = facts.ik;
     run_status(log, in);
     if (loaded.log_only) {
       in.controller = log.producer;
       in.task_name = "none (the log carries no scenario)";
     } else {
-      in.controller = to_string(s.controller.type);
-      in.task_name = to_string(s.task.type);
+      in.controller = to_string(s.controller.type());
+      in.task_name = to_string(s.task.type());
       in.duration = s.task.duration;
       in.dt = s.simulator.dt;
     }

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -16,10 +16,10 @@
 #include <system_error>
 
 #include "cli_values.hpp"
+#include "engine/base/text.hpp"
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/base/text.hpp"
 #include "products.hpp"
 
 namespace skelarm::cli {
@@ -29,7 +29,9 @@ namespace {
 
 std::atomic<int> g_interrupted{0};
 
-extern "C" void on_signal(int sig) { g_interrupted.store(sig); }
+extern "C" void on_signal(int sig) {
+  g_interrupted.store(sig);
+}
 
 // A folder beside `out` that is removed unless committed into place.
 class StagingFolder {
@@ -85,7 +87,8 @@ class StagingFolder {
 
 MetaValue vector_meta(const Eigen::Ref<const Eigen::VectorXd>& v) {
   MetaValue::Array a;
-  for (double x : v) a.emplace_back(x);
+  for (double x : v)
+    a.emplace_back(x);
   return MetaValue(std::move(a));
 }
 
@@ -103,7 +106,9 @@ MetaValue provenance() {
   return p;
 }
 
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+bool stderr_is_terminal() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
 
 }  // namespace
 
@@ -136,7 +141,8 @@ LoadedScenario load_for_run(const std::optional<fs::path>& file,
   return l;
 }
 
-LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file, bool allow_log_only) {
+LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file,
+                                 bool allow_log_only) {
   const MetaValue* config = log.extra.find("source_config");
   const bool has_config = config && config->is_table() && !config->table().empty();
   LoadedScenario l;
@@ -163,24 +169,27 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file, 
   return l;
 }
 
-BuiltRun build_loaded(const LoadedScenario& loaded) {
+BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* warnings) {
   const Scenario& s = loaded.scenario;
   std::optional<StateLog> recording;
-  if (s.task.type == TaskType::trajectory_tracking ||
-      s.task.type == TaskType::joint_trajectory_tracking)
+  if (recording_file(s.task))
     recording = io::read_state_log(io::resolve_task_file(s, loaded.directory));
-  return build_run(s, recording ? &*recording : nullptr);
+  const RunSpec spec = to_run_spec(s, warnings);
+  return build_run(spec, recording ? &*recording : nullptr);
 }
 
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
                                 RunStatus* status, std::string* reason) {
-  BuiltRun built = build_loaded(loaded);
-  for (const std::string& w : built.warnings) std::cerr << "skelarm: warning: " << w << '\n';
+  std::vector<std::string> warnings;
+  BuiltRun built = build_loaded(loaded, &warnings);
+  for (const std::string& w : warnings)
+    std::cerr << "skelarm: warning: " << w << '\n';
 
   const bool show = !options.quiet && stderr_is_terminal();
   const auto start = std::chrono::steady_clock::now();
   built.options.progress = [&](long k, long steps) {
-    if (int sig = g_interrupted.load()) throw Interrupted("interrupted by signal " + std::to_string(sig));
+    if (int sig = g_interrupted.load())
+      throw Interrupted("interrupted by signal " + std::to_string(sig));
     if (!show) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -189,7 +198,8 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
                  100.0 * static_cast<double>(k) / static_cast<double>(steps), k, steps, elapsed);
     if (k == steps) std::fputc('\n', stderr);
   };
-  ControlledRun run = simulate_controlled(built.plant, built.initial, *built.controller, built.options);
+  ControlledRun run =
+      simulate_controlled(built.plant, built.initial, *built.controller, built.options);
   *status = run.status;
   *reason = run.reason;
 
@@ -234,7 +244,8 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
 
 std::string failure_text(const ProductOutcome& p) {
   std::string text;
-  for (const std::string& f : p.failures) text += "\n  FAILED " + f;
+  for (const std::string& f : p.failures)
+    text += "\n  FAILED " + f;
   return text;
 }
 
@@ -245,7 +256,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   RunOutcome outcome;
   std::string reason;
   StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   StagingFolder staging(options.out);
   try {
@@ -277,8 +289,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   os << wall_text;
   if (p.wall.count("render")) {
     if (p.frames > 0)
-      std::snprintf(wall_text, sizeof wall_text, ", %ld frames + plots rendered in %.2f s", p.frames,
-                    p.wall.at("render"));
+      std::snprintf(wall_text, sizeof wall_text, ", %ld frames + plots rendered in %.2f s",
+                    p.frames, p.wall.at("render"));
     else
       std::snprintf(wall_text, sizeof wall_text, ", plots rendered in %.2f s", p.wall.at("render"));
     os << wall_text;
@@ -308,7 +320,8 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
                  "(no task reference, target or thresholds)\n";
-  const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double load =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StagingFolder staging(out);
   ProductOptions options = products;
   options.images_dir = out;
@@ -321,8 +334,10 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   os << log_file.string() << ":";
   if (products.render)
     os << " " << p.frames << " frames, path.png and plots in "
-       << format_number(std::round(p.wall.at("render") * 1000) / 1000) << " s (" << p.render_split << ")";
-  if (products.report) os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
+       << format_number(std::round(p.wall.at("render") * 1000) / 1000) << " s (" << p.render_split
+       << ")";
+  if (products.report)
+    os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
   os << " -> " << out.string();
   if (const MetaValue* run = log.extra.find("run"); run && run->is_table()) {
     const MetaValue* status = run->find("status");

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/scenario_file.hpp"
 #include "engine/io/scenario.hpp"
+#include "engine/io/scenario_file.hpp"
 #include "engine/sim/simulate.hpp"
 #include "engine/sim/state_log.hpp"
 #include "render/canvas.hpp"
@@ -77,9 +77,9 @@ struct RunOptions {
 /// What a finished run reports.
 struct RunOutcome {
   RunStatus status{RunStatus::ok};
-  std::string summary;   ///< one line: frames, final error, wall time
-  int exit_code{0};      ///< 0 ok, 1 diverged or a threshold failed
-  bool passed{true};     ///< every threshold passed (and not diverged)
+  std::string summary;             ///< one line: frames, final error, wall time
+  int exit_code{0};                ///< 0 ok, 1 diverged or a threshold failed
+  bool passed{true};               ///< every threshold passed (and not diverged)
   nlohmann::ordered_json metrics;  ///< the metrics.json document (null without a report)
 };
 
@@ -93,8 +93,9 @@ RunOutcome products_for_log(const std::filesystem::path& log_file, const std::fi
                             const ProductOptions& products);
 
 /// build_run of a loaded scenario, reading the recording a tracking task names (relative to the
-/// scenario's folder).
-BuiltRun build_loaded(const LoadedScenario& loaded);
+/// scenario's folder). The notes of its conversion (start angles clamped into their limits)
+/// go to `warnings` when given.
+BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* warnings = nullptr);
 
 /// The log of one simulated scenario with its metadata ([extra.source_config], [extra.run],
 /// [extra.provenance]) filled in.

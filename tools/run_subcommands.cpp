@@ -1,9 +1,9 @@
 #include "run_subcommands.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -63,8 +63,9 @@ std::pair<int, int> parse_size(const std::string& text) {
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
       w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw UsageError("--size: expected WIDTHxHEIGHT in pixels (16..8192 each), e.g. 1280x720, got \"" +
-                     text + "\"");
+    throw UsageError(
+        "--size: expected WIDTHxHEIGHT in pixels (16..8192 each), e.g. 1280x720, got \"" + text +
+        "\"");
   return {w, h};
 }
 
@@ -81,7 +82,8 @@ ProductOptions products_of(const ProductArgs& a) {
   }
   if (!a.video.empty()) {
     if (a.no_render || a.no_frames)
-      throw UsageError("--video needs the frames: it cannot be combined with --no-render or --no-frames");
+      throw UsageError(
+          "--video needs the frames: it cannot be combined with --no-render or --no-frames");
     p.video = fs::absolute(a.video);
   }
   p.thresholds = a.thresholds;
@@ -133,7 +135,9 @@ int run_command(const RunArgs& a) {
   return finish(run_and_write(loaded, o), a.quiet);
 }
 
-StateLog read_log(const std::string& path) { return io::read_state_log(path); }
+StateLog read_log(const std::string& path) {
+  return io::read_state_log(path);
+}
 
 int rerun_command(const LogArgs& a) {
   const StateLog log = read_log(a.log);
@@ -211,7 +215,8 @@ int export_command(const LogArgs& a) {
 // out/<log name>/.
 fs::path default_products_dir(const std::string& log) {
   const fs::path p(log);
-  if (p.filename() == "run.sklog.npz") return p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (p.filename() == "run.sklog.npz")
+    return p.parent_path().empty() ? fs::path(".") : p.parent_path();
   std::string stem = p.filename().string();
   for (const std::string ext : {".sklog.npz", ".npz"})
     if (stem.size() > ext.size() && stem.ends_with(ext)) {
@@ -246,9 +251,8 @@ struct BatchJob {
   std::string folder;
 };
 
-int batch_command(const BatchArgs& a) {
-  const ProductOptions products = products_of(a.products);
-  if (products.video) throw UsageError("--video is for one run; batch does not take it");
+/// One job per scenario, or per scenario and controller file.
+std::vector<BatchJob> batch_jobs(const BatchArgs& a) {
   std::vector<BatchJob> jobs;
   for (const std::string& s : a.scenarios) {
     const std::string stem = fs::path(s).stem().string();
@@ -259,7 +263,12 @@ int batch_command(const BatchArgs& a) {
     for (const std::string& c : a.controllers)
       jobs.push_back({s, fs::path(c), stem + "-" + fs::path(c).stem().string()});
   }
-  // Load everything first: a bad input stops the batch before anything runs or is written.
+  return jobs;
+}
+
+/// Every job's scenario, loaded first: a bad input stops the batch before anything runs or is
+/// written. Two jobs may not share a folder.
+std::vector<LoadedScenario> load_batch(const std::vector<BatchJob>& jobs, const fs::path& out) {
   std::vector<LoadedScenario> loaded;
   for (const BatchJob& j : jobs) {
     io::ScenarioOverrides o;
@@ -269,16 +278,28 @@ int batch_command(const BatchArgs& a) {
   for (std::size_t i = 0; i < jobs.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (jobs[i].folder == jobs[k].folder)
-        throw UsageError("batch: two runs would write " + (fs::path(a.out) / jobs[i].folder).string() +
+        throw UsageError("batch: two runs would write " + (out / jobs[i].folder).string() +
                          " (give each scenario a distinct file name)");
+  return loaded;
+}
 
+/// What each job of a batch came to: its exit code, its outcome, or the error that stopped it.
+struct BatchResults {
+  std::vector<int> codes;
+  std::vector<RunOutcome> outcomes;
+  std::vector<std::string> errors;
+};
+
+/// The jobs, run by a pool of `--jobs` workers (default one per core).
+BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
+                       const std::vector<LoadedScenario>& loaded, const ProductOptions& products) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const unsigned workers = static_cast<unsigned>(
       std::min<std::size_t>(a.jobs > 0 ? static_cast<unsigned>(a.jobs) : hw, jobs.size()));
   std::atomic<std::size_t> next{0}, done{0};
-  std::vector<int> codes(jobs.size(), 0);
-  std::vector<RunOutcome> outcomes(jobs.size());
-  std::vector<std::string> errors(jobs.size());
+  BatchResults res{.codes = std::vector<int>(jobs.size(), 0),
+                   .outcomes = std::vector<RunOutcome>(jobs.size()),
+                   .errors = std::vector<std::string>(jobs.size())};
   std::mutex print;
   auto worker = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
@@ -288,56 +309,71 @@ int batch_command(const BatchArgs& a) {
       o.products = products;
       try {
         const RunOutcome r = run_and_write(loaded[i], o);
-        codes[i] = r.exit_code;
-        outcomes[i] = r;
+        res.codes[i] = r.exit_code;
+        res.outcomes[i] = r;
         std::lock_guard lock(print);
         ++done;
         if (!a.quiet || r.exit_code != 0)
           std::cerr << "[" << done << "/" << jobs.size() << "] " << r.summary << '\n';
       } catch (const OutputError& e) {
-        codes[i] = 3;
-        errors[i] = e.what();
+        res.codes[i] = 3;
+        res.errors[i] = e.what();
       } catch (const std::exception& e) {
-        codes[i] = 2;
-        errors[i] = e.what();
+        res.codes[i] = 2;
+        res.errors[i] = e.what();
       }
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned w = 0; w < workers; ++w) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
+  for (unsigned w = 0; w < workers; ++w)
+    pool.emplace_back(worker);
+  for (std::thread& t : pool)
+    t.join();
+  return res;
+}
+
+/// The comparison page: one row per run, linking to its report (runs that failed to write
+/// have no metrics and show as such), as summary.json and index.html.
+void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
+                       const std::vector<LoadedScenario>& loaded, const BatchResults& res) {
+  std::vector<report::BatchRow> rows;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    report::BatchRow row;
+    row.name = jobs[i].folder;
+    row.scenario = loaded[i].scenario.name;
+    row.controller = to_string(loaded[i].scenario.controller.type());
+    row.passed = res.errors[i].empty() && res.outcomes[i].passed && res.codes[i] == 0;
+    row.diverged = res.outcomes[i].status == RunStatus::diverged;
+    row.report = fs::path(jobs[i].folder) / "report.html";
+    row.metrics = res.outcomes[i].metrics;
+    rows.push_back(std::move(row));
+  }
+  try {
+    io::write_file_atomically(fs::path(a.out) / "summary.json",
+                              report::batch_summary(rows).dump(2) + "\n", "summary.json");
+    io::write_file_atomically(fs::path(a.out) / "index.html", report::batch_index_html(rows),
+                              "index.html");
+  } catch (const std::exception& e) {
+    throw OutputError(std::string("batch: cannot write the index: ") + e.what());
+  }
+  if (!a.quiet)
+    std::cerr << "batch: " << jobs.size() << " runs compared in "
+              << (fs::path(a.out) / "index.html").string() << '\n';
+}
+
+int batch_command(const BatchArgs& a) {
+  const ProductOptions products = products_of(a.products);
+  if (products.video) throw UsageError("--video is for one run; batch does not take it");
+  const std::vector<BatchJob> jobs = batch_jobs(a);
+  const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
+  const BatchResults res = run_batch(a, jobs, loaded, products);
   int code = 0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!errors[i].empty()) std::cerr << "skelarm: " << jobs[i].folder << ": " << errors[i] << '\n';
-    code = std::max(code, codes[i]);
+    if (!res.errors[i].empty())
+      std::cerr << "skelarm: " << jobs[i].folder << ": " << res.errors[i] << '\n';
+    code = std::max(code, res.codes[i]);
   }
-  if (products.report) {
-    // The comparison page: one row per run, linking to its report (runs that failed to write
-    // have no metrics and show as such).
-    std::vector<report::BatchRow> rows;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      report::BatchRow row;
-      row.name = jobs[i].folder;
-      row.scenario = loaded[i].scenario.name;
-      row.controller = to_string(loaded[i].scenario.controller.type);
-      row.passed = errors[i].empty() && outcomes[i].passed && codes[i] == 0;
-      row.diverged = outcomes[i].status == RunStatus::diverged;
-      row.report = fs::path(jobs[i].folder) / "report.html";
-      row.metrics = outcomes[i].metrics;
-      rows.push_back(std::move(row));
-    }
-    try {
-      io::write_file_atomically(fs::path(a.out) / "summary.json",
-                                report::batch_summary(rows).dump(2) + "\n", "summary.json");
-      io::write_file_atomically(fs::path(a.out) / "index.html", report::batch_index_html(rows),
-                                "index.html");
-    } catch (const std::exception& e) {
-      throw OutputError(std::string("batch: cannot write the index: ") + e.what());
-    }
-    if (!a.quiet)
-      std::cerr << "batch: " << jobs.size() << " runs compared in "
-                << (fs::path(a.out) / "index.html").string() << '\n';
-  }
+  if (products.report) write_batch_index(a, jobs, loaded, res);
   return code;
 }
 
@@ -347,7 +383,8 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
     if (optional_pictures)
       sub->add_flag("--no-render", a.no_render, "skip the pictures (frames, path.png, plots)");
     sub->add_flag("--no-frames", a.no_frames, "skip the animation frames only");
-    sub->add_option("--fps", a.fps, "animation frames per simulated second (overrides [render].fps)")
+    sub->add_option("--fps", a.fps,
+                    "animation frames per simulated second (overrides [render].fps)")
         ->type_name("N")
         ->check(CLI::PositiveNumber);
     sub->add_option("--size", a.size, "frame size in pixels (overrides [render].size)")
@@ -367,9 +404,11 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
 void add_run_options(CLI::App* sub, RunArgs& a) {
   sub->add_option("--out", a.out, "the run's own folder (default out/<scenario name>/)")
       ->type_name("DIR");
-  sub->add_option("--controller", a.controller, "TOML file whose [controller] replaces the scenario's")
+  sub->add_option("--controller", a.controller,
+                  "TOML file whose [controller] replaces the scenario's")
       ->type_name("FILE");
-  sub->add_option("--task", a.task, "TOML file whose [task] replaces the scenario's")->type_name("FILE");
+  sub->add_option("--task", a.task, "TOML file whose [task] replaces the scenario's")
+      ->type_name("FILE");
   sub->add_option("--initial", a.initial, "TOML file whose [initial] replaces the scenario's")
       ->type_name("FILE");
   sub->add_option("--pose", a.pose, "initial joint angles in degrees, comma-separated")
@@ -385,33 +424,54 @@ int run_default() {
   return run_command(RunArgs{});
 }
 
-std::function<int()> add_run_subcommands(CLI::App& app) {
+namespace {
+
+/// A subcommand and what it does when it was the one parsed.
+struct Dispatch {
+  CLI::App* sub;
+  std::function<int()> command;
+};
+
+Dispatch add_run(CLI::App& app) {
   auto ra = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand(
-      "run", "Simulate a scenario and write its folder: log, scenario, pictures, metrics and report");
+      "run",
+      "Simulate a scenario and write its folder: log, scenario, pictures, metrics and report");
   run->add_option("SCENARIO", ra->scenario, "scenario TOML file (default: the built-in reach.toml)")
       ->type_name("FILE");
   add_run_options(run, *ra);
   run->footer(
       "Example:\n  skelarm run scenarios/reach.toml --controller my_gains.toml --pose=30,60 "
       "--out out/try1\nOutput goes to a temporary folder beside DIR and is renamed into place.");
+  return {run, [ra] { return run_command(*ra); }};
+}
 
+Dispatch add_rerun(CLI::App& app) {
   auto rr = std::make_shared<LogArgs>();
   CLI::App* rerun = app.add_subcommand(
       "rerun", "Run again the scenario embedded in a .sklog.npz ([extra.source_config])");
   rerun->add_option("LOG", rr->log, ".sklog.npz file")->type_name("FILE")->required();
-  rerun->add_option("--out", rr->out, "the run's folder (default out/<name>-rerun/)")->type_name("DIR");
+  rerun->add_option("--out", rr->out, "the run's folder (default out/<name>-rerun/)")
+      ->type_name("DIR");
   rerun->add_flag("--quiet", rr->quiet, "no progress or summary on stderr");
   add_product_options(rerun, rr->products, true, true);
   rerun->footer("Example:\n  skelarm rerun out/reach/run.sklog.npz --out out/reach-again");
+  return {rerun, [rr] { return rerun_command(*rr); }};
+}
 
+Dispatch add_export_config(CLI::App& app) {
   auto ec = std::make_shared<LogArgs>();
   CLI::App* export_config = app.add_subcommand(
       "export-config", "Write the scenario embedded in a log as an editable TOML file");
   export_config->add_option("LOG", ec->log, ".sklog.npz file")->type_name("FILE")->required();
-  export_config->add_option("-o,--output", ec->file, "TOML file to write")->type_name("FILE")->required();
+  export_config->add_option("-o,--output", ec->file, "TOML file to write")
+      ->type_name("FILE")
+      ->required();
   export_config->footer("Example:\n  skelarm export-config out/reach/run.sklog.npz -o mine.toml");
+  return {export_config, [ec] { return export_config_command(*ec); }};
+}
 
+Dispatch add_export(CLI::App& app) {
   auto ex = std::make_shared<LogArgs>();
   ex->format = "csv";
   CLI::App* exp = app.add_subcommand(
@@ -420,7 +480,8 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   exp->add_option("--format", ex->format, "csv (default), json, or sklog (a .sklog.npz)")
       ->type_name("FORMAT")
       ->check(CLI::IsMember({"csv", "json", "sklog"}));
-  exp->add_option("-o,--output", ex->file, "file to write (default: standard output)")->type_name("FILE");
+  exp->add_option("-o,--output", ex->file, "file to write (default: standard output)")
+      ->type_name("FILE");
   exp->add_option("--stride", ex->stride, "keep every N-th frame (and the last)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
@@ -429,25 +490,34 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
       "Examples:\n  skelarm export out/reach/run.sklog.npz --format csv -o reach.csv\n"
       "  skelarm export out/reach/run.sklog.npz --format sklog --stride 10 --channels q,tip "
       "-o demo.sklog.npz");
+  return {exp, [ex] { return export_command(*ex); }};
+}
 
+Dispatch add_batch(CLI::App& app) {
   auto ba = std::make_shared<BatchArgs>();
   CLI::App* batch = app.add_subcommand(
       "batch", "Run many scenarios (or one scenario x several controllers) in parallel");
-  batch->add_option("SCENARIO", ba->scenarios, "scenario TOML files")->type_name("FILE")->required();
+  batch->add_option("SCENARIO", ba->scenarios, "scenario TOML files")
+      ->type_name("FILE")
+      ->required();
   batch->add_option("--out", ba->out, "parent folder: one subfolder per run (default out/batch)")
       ->type_name("DIR");
   batch->add_option("--jobs", ba->jobs, "parallel runs (default: one per core)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
-  batch->add_option("--controller", ba->controllers,
-                    "controller files; each scenario runs once with each (repeatable)")
+  batch
+      ->add_option("--controller", ba->controllers,
+                   "controller files; each scenario runs once with each (repeatable)")
       ->type_name("FILE");
   batch->add_flag("--quiet", ba->quiet, "only failures on stderr");
   add_product_options(batch, ba->products, true, true);
   batch->footer(
       "Example:\n  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml "
       "--jobs 2 --out out/compare");
+  return {batch, [ba] { return batch_command(*ba); }};
+}
 
+Dispatch add_render(CLI::App& app) {
   auto rd = std::make_shared<LogArgs>();
   CLI::App* rend = app.add_subcommand(
       "render", "Draw a saved log: frames/, path.png, plots/ (no re-simulation)");
@@ -461,10 +531,14 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   rend->add_flag("--quiet", rd->quiet, "no progress or summary on stderr");
   add_product_options(rend, rd->products, true, false, false);
   rend->footer("Example:\n  skelarm render out/reach/run.sklog.npz --fps 60 --size 1280x960");
+  return {rend, [rd] { return render_command(*rd); }};
+}
 
+Dispatch add_report(CLI::App& app) {
   auto rp = std::make_shared<LogArgs>();
-  CLI::App* rep = app.add_subcommand(
-      "report", "Metrics of a saved log: metrics.json, junit.xml, report.html (exit 1 on a failed threshold)");
+  CLI::App* rep = app.add_subcommand("report",
+                                     "Metrics of a saved log: metrics.json, junit.xml, report.html "
+                                     "(exit 1 on a failed threshold)");
   rep->add_option("LOG", rp->log, ".sklog.npz file (ours or the reference implementation's)")
       ->type_name("FILE")
       ->required();
@@ -474,17 +548,23 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
       ->type_name("DIR");
   rep->add_flag("--quiet", rp->quiet, "no summary on stderr");
   add_product_options(rep, rp->products, false, true);
-  rep->footer("Example:\n  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'");
+  rep->footer(
+      "Example:\n  skelarm report out/reach/run.sklog.npz --threshold "
+      "'endpoint.final_error<=0.001'");
+  return {rep, [rp] { return report_command(*rp); }};
+}
 
-  return [=]() -> int {
+}  // namespace
+
+std::function<int()> add_run_subcommands(CLI::App& app) {
+  // In the order `skelarm --help` lists them.
+  const std::vector<Dispatch> subcommands = {
+      add_run(app),   add_rerun(app),  add_export_config(app), add_export(app),
+      add_batch(app), add_render(app), add_report(app)};
+  return [subcommands]() -> int {
     install_interrupt_handlers();
-    if (run->parsed()) return run_command(*ra);
-    if (rerun->parsed()) return rerun_command(*rr);
-    if (export_config->parsed()) return export_config_command(*ec);
-    if (exp->parsed()) return export_command(*ex);
-    if (batch->parsed()) return batch_command(*ba);
-    if (rend->parsed()) return render_command(*rd);
-    if (rep->parsed()) return report_command(*rp);
+    for (const Dispatch& d : subcommands)
+      if (d.sub->parsed()) return d.command();
     return -1;
   };
 }

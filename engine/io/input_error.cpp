@@ -28,4 +28,8 @@ InputError::InputError(std::string file, int line, int column, std::string key_p
       key_path_(std::move(key_path)),
       message_(std::move(message)) {}
 
+void SourceLocation::fail(const std::string& message) const {
+  throw InputError(file, line, column, key_path, message);
+}
+
 }  // namespace skelarm::io

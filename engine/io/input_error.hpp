@@ -37,4 +37,16 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+/// Where a value was read: file, 1-based line and column (0 = no position) and key path —
+/// so that a later check (a threshold's metric, say) can fail at the value's place.
+struct SourceLocation {
+  std::string file;
+  int line{0};
+  int column{0};
+  std::string key_path;
+  bool operator==(const SourceLocation&) const = default;
+  /// Throws the InputError "file:line:column: key.path: message" at this place.
+  [[noreturn]] void fail(const std::string& message) const;
+};
+
 }  // namespace skelarm::io

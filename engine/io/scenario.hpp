@@ -1,25 +1,30 @@
 #pragma once
-/// @file A complete controlled run as plain data (the scenario file's content, in the file's
-/// units: degrees where the file has degrees), and building the run's parts from it.
-/// Loading and saving TOML lives in engine/io; this header knows no file format.
+/// @file The scenario file model: a complete controlled run as the file says it (in the
+/// file's units: degrees where the file has degrees), with what only render and report read,
+/// and its one conversion to the engine's SI RunSpec. Loading and saving TOML is in
+/// scenario_file.hpp; this header knows no file format.
 
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
-#include "engine/model/arm_model.hpp"
 #include "engine/control/controller.hpp"
+#include "engine/io/input_error.hpp"
+#include "engine/model/arm_model.hpp"
+#include "engine/model/ik.hpp"
 #include "engine/plan/conversion.hpp"
 #include "engine/plan/curves.hpp"
 #include "engine/plan/fk_reference.hpp"
-#include "engine/model/ik.hpp"
 #include "engine/plan/reference.hpp"
-#include "engine/sim/simulate.hpp"
 #include "engine/plan/spline.hpp"
-#include "engine/sim/state_log.hpp"
 #include "engine/plan/trajectory.hpp"
+#include "engine/sim/build_run.hpp"
+#include "engine/sim/run_spec.hpp"
+#include "engine/sim/simulate.hpp"
+#include "engine/sim/state_log.hpp"
 
 namespace skelarm {
 
@@ -57,44 +62,69 @@ struct TargetSpec {
   bool operator==(const TargetSpec&) const = default;
 };
 
-enum class TaskType {
-  reaching,
-  multi_target_reaching,
-  periodic_curve,
-  trajectory_tracking,
-  joint_trajectory_tracking,
-  joint_reaching
-};
-const char* to_string(TaskType type);
-/// Throws std::invalid_argument listing the valid names.
-TaskType parse_task_type(std::string_view name);
-
-enum class Conversion { ik, resolved_rate };
-const char* to_string(Conversion c);
-Conversion parse_conversion(std::string_view name);
-
-enum class Interpolator { linear, cubic_spline };
-const char* to_string(Interpolator i);
-Interpolator parse_interpolator(std::string_view name);
-
-struct TaskSpec {
-  TaskType type{TaskType::reaching};
-  double duration{2.0};
+/// A reaching task as the file gives it.
+struct ReachingTaskSpec {
+  std::optional<TargetSpec> target;  ///< required by the loader; build_run fails without it
   Schedule schedule{Schedule::minimum_jerk};
-  std::optional<TargetSpec> target;      ///< reaching
-  std::vector<TargetSpec> targets;       ///< multi_target_reaching
-  int active{0};                         ///< multi_target_reaching
-  CurveParams curve;                     ///< periodic_curve (period defaults to duration)
-  std::string file;                      ///< trajectory_tracking / joint_trajectory_tracking
+  TaskToJoints to_joints;
+  bool operator==(const ReachingTaskSpec&) const = default;
+};
+
+/// Several targets, one of them (`active`) reached.
+struct MultiTargetReachingTaskSpec {
+  std::vector<TargetSpec> targets;
+  int active{0};  ///< an index of targets
+  Schedule schedule{Schedule::minimum_jerk};
+  TaskToJoints to_joints;
+  bool operator==(const MultiTargetReachingTaskSpec&) const = default;
+};
+
+/// Follow the endpoint path of a recording (a .sklog.npz).
+struct TrajectoryTrackingTaskSpec {
+  std::string file;  ///< as written; relative to the scenario file's folder
   Interpolator interpolator{Interpolator::cubic_spline};
-  std::vector<double> q_target_deg;      ///< joint_reaching
-  IkMethod ik_method{IkMethod::lm_sugihara};
-  double reference_dt{0.02};
-  Conversion conversion{Conversion::ik};
-  double damping{1e-3};                  ///< resolved_rate
-  double k_task{0.0};                    ///< resolved_rate
+  TaskToJoints to_joints;
+  bool operator==(const TrajectoryTrackingTaskSpec&) const = default;
+};
+
+/// Follow the joint trajectory of a recording (a .sklog.npz).
+struct JointTrajectoryTrackingTaskSpec {
+  std::string file;  ///< as written; relative to the scenario file's folder
+  Interpolator interpolator{Interpolator::cubic_spline};
+  bool operator==(const JointTrajectoryTrackingTaskSpec&) const = default;
+};
+
+/// Joint point-to-point motion to q_target (degrees, one per joint).
+struct JointReachingTaskSpec {
+  std::vector<double> q_target_deg;
+  Schedule schedule{Schedule::minimum_jerk};
+  bool operator==(const JointReachingTaskSpec&) const = default;
+};
+
+/// One alternative per TaskType, in its order (periodic_curve holds no file units, so the
+/// engine's struct serves).
+using TaskFileSettings = std::variant<ReachingTaskSpec, MultiTargetReachingTaskSpec,
+                                      PeriodicCurveTask, TrajectoryTrackingTaskSpec,
+                                      JointTrajectoryTrackingTaskSpec, JointReachingTaskSpec>;
+
+/// [task]: its duration and its type's settings.
+struct TaskSpec {
+  double duration{2.0};  ///< s
+  TaskFileSettings settings;
+  /// The task type's enumerator.
+  TaskType type() const { return static_cast<TaskType>(settings.index()); }
   bool operator==(const TaskSpec&) const = default;
 };
+
+/// The recording a trajectory_tracking / joint_trajectory_tracking task names, or null.
+const std::string* recording_file(const TaskSpec& task);
+/// As above, for changing it.
+std::string* recording_file(TaskSpec& task);
+/// The conversion to joint space of a task-space task, or null for a joint-space task.
+const TaskToJoints* task_to_joints(const TaskSpec& task);
+/// Whether the task is converted to joint space by resolved rate (false for IK and for
+/// joint-space tasks).
+bool uses_resolved_rate(const TaskSpec& task);
 
 struct SimulatorSpec {
   double dt{0.002};
@@ -103,35 +133,9 @@ struct SimulatorSpec {
   bool operator==(const SimulatorSpec&) const = default;
 };
 
-enum class ControllerType { computed_torque, inverse_dynamics_pd, joint_pd, mpc };
-const char* to_string(ControllerType type);
-/// Throws std::invalid_argument; the reference implementation's endpoint controllers get a
-/// message saying they are not supported yet.
-ControllerType parse_controller_type(std::string_view name);
-
-struct ControllerSpec {
-  ControllerType type{ControllerType::computed_torque};
-  std::vector<double> kp{200.0};  ///< scalar or one per joint
-  std::vector<double> kd{30.0};
-  // mpc
-  int horizon{6};
-  std::vector<double> q_weight{10.0};
-  std::vector<double> dq_weight{1.0};
-  double tau_weight{1e-3};
-  std::vector<double> terminal_weight{50.0};
-  std::vector<double> tau_max;  ///< empty = unbounded; scalar or one per joint
-  double limit_weight{0.0};
-  int max_iter{20};
-  bool hard_limits{false};
-  double endpoint_weight{0.0};
-  // [controller.model_error]
-  double mass_scale{1.0};
-  double inertia_scale{1.0};
-  bool operator==(const ControllerSpec&) const = default;
-};
-
-/// The gains a controller type defaults to (kp, kd) per scenario-format.md.
-std::pair<double, double> default_gains(ControllerType type);
+/// MPC's torque bound (one value or one per joint), empty for other controllers and when
+/// unbounded.
+std::vector<double> torque_bound(const ControllerSpec& c);
 
 struct RenderSpec {
   int width{640};
@@ -144,12 +148,17 @@ struct RenderSpec {
   bool operator==(const RenderSpec&) const = default;
 };
 
-/// One CI threshold: a metric path of metrics.json and its bound.
+/// One CI threshold: a metric path of metrics.json and its bound. The loader checks only
+/// the syntax (a number or a boolean); report::check_threshold_metrics checks the path.
 struct ThresholdSpec {
   std::string metric;
-  double max{0.0};                 ///< numeric metrics: value <= max
-  std::optional<bool> equals;      ///< boolean metrics: value == equals
-  bool operator==(const ThresholdSpec&) const = default;
+  double max{0.0};             ///< a number was given: value <= max
+  std::optional<bool> equals;  ///< a boolean was given: value == equals
+  io::SourceLocation where;    ///< the value's place in its file; empty when built in code
+  /// Compares the threshold, not where it was read.
+  bool operator==(const ThresholdSpec& o) const {
+    return metric == o.metric && max == o.max && equals == o.equals;
+  }
 };
 
 struct ReportSpec {
@@ -179,21 +188,14 @@ RobotState build_initial_state(const Scenario& s, const ArmModel& arm,
 /// The reaching target of a reaching / multi-target task, or nullopt.
 std::optional<TargetSpec> active_target(const Scenario& s);
 
-/// Everything a run needs, built from a scenario.
-struct BuiltRun {
-  ArmModel plant;
-  RobotState initial;
-  std::shared_ptr<const TaskReference> task;          ///< null for joint-space tasks
-  std::shared_ptr<const JointReference> joint_reference;
-  IkReferenceHealth ik_health;
-  std::unique_ptr<Controller> controller;
-  ControlledOptions options;
-  std::vector<std::string> warnings;
-};
-
-/// Build the run. `recording` is the log a trajectory_tracking / joint_trajectory_tracking
-/// task reads (the caller loads task.file); it must carry `tip` resp. `q`. Throws
+/// The engine's spec of the run (the one place where degrees become radians): the arm with
+/// the simulator's gravity, the start state (angles outside the limits clamped, each clamp
+/// noted in `warnings`), the task, controller and simulation settings. Throws
 /// std::invalid_argument naming the problem.
+RunSpec to_run_spec(const Scenario& s, std::vector<std::string>* warnings = nullptr);
+
+/// build_run(to_run_spec(s), recording); `recording` is the log task.file names (the caller
+/// loads it).
 BuiltRun build_run(const Scenario& s, const StateLog* recording = nullptr);
 
 /// Build and simulate.

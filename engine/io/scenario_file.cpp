@@ -13,7 +13,7 @@
 
 #include "engine/io/detail/robot_reader.hpp"
 #include "engine/io/detail/table_reader.hpp"
-#include "engine/io/metric_paths.hpp"
+#include "engine/io/suggest.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -27,70 +27,12 @@ using Rule = NumberRule;
 
 constexpr std::string_view kPerJoint = "(one per joint)";
 
-std::string in_quotes(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out += '"';
-}
-
 template <class Names>
 std::string joined(const Names& names, bool quote_each) {
   std::string out;
   for (std::string_view n : names)
     out += (out.empty() ? "" : ", ") + (quote_each ? in_quotes(n) : std::string(n));
   return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Close matches, for unknown sections and metric paths.
-
-/// Levenshtein distance (insertions, deletions, substitutions).
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j)
-    row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-/// The candidates that `name` probably meant: a small edit distance away, or `name` being the
-/// last dotted segment of a candidate. Closest first.
-std::vector<std::string_view> close_matches(std::string_view name,
-                                            const std::vector<std::string_view>& candidates) {
-  constexpr std::size_t kLongest = 200;  // bounds the quadratic distance on hostile input
-  std::vector<std::pair<std::size_t, std::string_view>> scored;
-  if (name.empty() || name.size() > kLongest) return {};
-  const std::size_t limit = std::max<std::size_t>(2, name.size() / 4);
-  for (std::string_view c : candidates) {
-    const std::size_t d = edit_distance(name, c);
-    const bool suffix = c.size() > name.size() && c.substr(c.size() - name.size()) == name &&
-                        c[c.size() - name.size() - 1] == '.';
-    if (d <= limit || suffix) scored.emplace_back(suffix ? 0 : d, c);
-  }
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
-  std::vector<std::string_view> out;
-  for (const auto& s : scored)
-    if (out.size() < 4) out.push_back(s.second);
-  return out;
-}
-
-std::string did_you_mean(const std::vector<std::string_view>& matches) {
-  std::string out = "did you mean ";
-  for (std::size_t i = 0; i < matches.size(); ++i)
-    out += (i == 0 ? "" : i + 1 == matches.size() ? " or " : ", ") + in_quotes(matches[i]);
-  return out + "?";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -265,47 +207,122 @@ TargetSpec read_target(const ValueReader& v) {
   return target;
 }
 
-using TT = TaskType;
+// ---------------------------------------------------------------------------------------------
+// Which keys each task / controller type reads: one list per alternative of the variants;
+// the hints for a key of another type are built from these lists.
 
-struct TaskKeyUse {
-  std::string_view key;
-  std::vector<TaskType> types;
+/// The keys of one variant alternative, besides `type` (and [task] duration, [controller]
+/// model_error, which every type has).
+template <class T>
+struct FileKeys;
+
+template <>
+struct FileKeys<ReachingTaskSpec> {
+  static constexpr std::string_view keys[] = {"target", "schedule"};
+};
+template <>
+struct FileKeys<MultiTargetReachingTaskSpec> {
+  static constexpr std::string_view keys[] = {"targets", "active", "schedule"};
+};
+template <>
+struct FileKeys<PeriodicCurveTask> {
+  static constexpr std::string_view keys[] = {"curve", "center", "radius", "a",
+                                              "b",     "phase",  "k",      "period"};
+};
+template <>
+struct FileKeys<TrajectoryTrackingTaskSpec> {
+  static constexpr std::string_view keys[] = {"file", "interpolator"};
+};
+template <>
+struct FileKeys<JointTrajectoryTrackingTaskSpec> {
+  static constexpr std::string_view keys[] = {"file", "interpolator"};
+};
+template <>
+struct FileKeys<JointReachingTaskSpec> {
+  static constexpr std::string_view keys[] = {"q_target", "schedule"};
+};
+template <>
+struct FileKeys<ComputedTorqueSettings> {
+  static constexpr std::string_view keys[] = {"kp", "kd"};
+};
+template <>
+struct FileKeys<InverseDynamicsPdSettings> {
+  static constexpr std::string_view keys[] = {"kp", "kd"};
+};
+template <>
+struct FileKeys<JointPdSettings> {
+  static constexpr std::string_view keys[] = {"kp", "kd"};
+};
+template <>
+struct FileKeys<MpcSettings> {
+  static constexpr std::string_view keys[] = {
+      "horizon", "q_weight",     "dq_weight", "tau_weight",  "terminal_weight",
+      "tau_max", "limit_weight", "max_iter",  "hard_limits", "endpoint_weight"};
 };
 
-const std::vector<TaskKeyUse>& task_key_uses() {
-  static const std::vector<TaskType> converted = {TT::reaching, TT::multi_target_reaching,
-                                                  TT::periodic_curve, TT::trajectory_tracking};
-  static const std::vector<TaskType> recorded = {TT::trajectory_tracking,
-                                                 TT::joint_trajectory_tracking};
-  static const std::vector<TaskKeyUse> uses = {
-      {"target", {TT::reaching}},
-      {"targets", {TT::multi_target_reaching}},
-      {"active", {TT::multi_target_reaching}},
-      {"schedule", {TT::reaching, TT::multi_target_reaching, TT::joint_reaching}},
-      {"curve", {TT::periodic_curve}},
-      {"center", {TT::periodic_curve}},
-      {"radius", {TT::periodic_curve}},
-      {"a", {TT::periodic_curve}},
-      {"b", {TT::periodic_curve}},
-      {"phase", {TT::periodic_curve}},
-      {"k", {TT::periodic_curve}},
-      {"period", {TT::periodic_curve}},
-      {"file", recorded},
-      {"interpolator", recorded},
-      {"q_target", {TT::joint_reaching}},
-      {"conversion", converted},
-      {"ik_method", converted},
-      {"reference_dt", converted},
-      {"damping", converted},
-      {"k_task", converted},
-  };
-  return uses;
+/// The keys of a task-space task's conversion to joint space (TaskToJoints).
+constexpr std::string_view kConversionKeys[] = {"conversion", "ik_method", "reference_dt",
+                                                "damping", "k_task"};
+
+template <class T>
+concept ConvertsToJoints = requires(T t) {
+  t.to_joints;
+};
+
+/// Every key alternative T reads.
+template <class T>
+std::vector<std::string_view> keys_of() {
+  std::vector<std::string_view> out(std::begin(FileKeys<T>::keys), std::end(FileKeys<T>::keys));
+  if constexpr (ConvertsToJoints<T>)
+    out.insert(out.end(), std::begin(kConversionKeys), std::end(kConversionKeys));
+  return out;
 }
 
-bool task_uses(TaskType type, std::string_view key) {
-  for (const TaskKeyUse& u : task_key_uses())
-    if (u.key == key) return std::find(u.types.begin(), u.types.end(), type) != u.types.end();
-  return false;
+/// keys_of each alternative of Variant, in order.
+template <class Variant>
+std::vector<std::vector<std::string_view>> keys_by_alternative() {
+  return []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::vector<std::vector<std::string_view>>{
+        keys_of<std::variant_alternative_t<I, Variant>>()...};
+  }
+  (std::make_index_sequence<std::variant_size_v<Variant>>{});
+}
+
+/// The default-constructed alternative number `index` of Variant.
+template <class Variant>
+Variant default_alternative(std::size_t index) {
+  return [index]<std::size_t... I>(std::index_sequence<I...>) {
+    Variant v;
+    ((I == index ? (void)v.template emplace<I>() : void()), ...);
+    return v;
+  }
+  (std::make_index_sequence<std::variant_size_v<Variant>>{});
+}
+
+bool contains(const std::vector<std::string_view>& keys, std::string_view key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+/// For each key that another alternative of Variant reads and `chosen` does not: "not used
+/// by <what> "<chosen>" (it is a key of: <the types that read it>)".
+template <class Variant, class Enum>
+std::vector<KeyHint> other_type_hints(Enum chosen, std::string_view what) {
+  const std::vector<std::vector<std::string_view>> keys = keys_by_alternative<Variant>();
+  const std::vector<std::string_view>& own = keys[static_cast<std::size_t>(chosen)];
+  const std::string here = "not used by " + std::string(what) + " " + in_quotes(to_string(chosen)) +
+                           " (it is a key of: ";
+  std::vector<KeyHint> hints;
+  std::vector<std::string_view> done;
+  for (const std::vector<std::string_view>& type_keys : keys)
+    for (std::string_view key : type_keys) {
+      if (contains(own, key) || contains(done, key)) continue;
+      done.push_back(key);
+      std::vector<std::string_view> names;
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        if (contains(keys[i], key)) names.push_back(to_string(static_cast<Enum>(i)));
+      hints.push_back({key, here + joined(names, false) + ")"});
+    }
+  return hints;
 }
 
 struct CurveKeyUse {
@@ -377,93 +394,121 @@ std::string read_task_file(TableReader& t, const fs::path& base_dir) {
   return file;
 }
 
-TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton, const fs::path& base_dir) {
-  const std::size_t n = skeleton.links.size();
-  TaskSpec task;
-  task.type = task_types().required(t, "type");
-  task.duration = t.number_or("duration", task.duration, Rule::positive());
-  if (task_uses(task.type, "schedule"))
-    task.schedule = schedules().optional(t, "schedule", task.schedule);
+/// What the per-type task readers need besides the table.
+struct TaskContext {
+  std::size_t dof;
+  double duration;
+  const fs::path& base_dir;
+};
 
-  switch (task.type) {
-    case TaskType::reaching:
-      task.target = read_target(
-          t.value("target", std::string(kTargetShape) + " (a reaching task needs a target)"));
-      break;
-    case TaskType::multi_target_reaching: {
-      const std::string expected =
-          "a non-empty array of targets (each " + std::string(kTargetShape) + ")";
-      const ValueReader v = t.value("targets", expected);
-      if (v.kind() != ValueKind::array) v.fail_expected(expected);
-      for (const ValueReader& e : v.elements())
-        task.targets.push_back(read_target(e));
-      if (task.targets.empty()) v.fail_expected(expected);
-      if (std::optional<ValueReader> a = t.optional_value("active")) {
-        const Rule index = Rule::between(0.0, static_cast<double>(task.targets.size() - 1));
-        const std::string expected_index = index.describe(true) + " (an index into the " +
-                                           std::to_string(task.targets.size()) + " targets)";
-        try {
-          task.active = static_cast<int>(a->integer(index));
-        } catch (const InputError&) {
-          a->fail_expected(expected_index);
-        }
-      }
-      break;
-    }
-    case TaskType::periodic_curve:
-      task.curve = read_curve(t, task.duration);
-      break;
-    case TaskType::trajectory_tracking:
-    case TaskType::joint_trajectory_tracking:
-      task.file = read_task_file(t, base_dir);
-      task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
-      break;
-    case TaskType::joint_reaching:
-      task.q_target_deg = t.numbers("q_target", n, Rule::any(), kPerJoint);
-      break;
-  }
+void read_settings(TableReader& t, const TaskContext&, ReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  task.target = read_target(
+      t.value("target", std::string(kTargetShape) + " (a reaching task needs a target)"));
+}
 
-  std::vector<KeyHint> hints;
-  if (task_uses(task.type, "conversion")) {
-    task.conversion = conversions().optional(t, "conversion", task.conversion);
-    const bool ik = task.conversion == Conversion::ik;
-    if (ik) task.ik_method = ik_methods().optional(t, "ik_method", task.ik_method);
-    task.reference_dt = t.number_or("reference_dt", task.reference_dt, Rule::positive());
-    // The reference is sampled at round(duration / reference_dt) + 1 times: at least 2.
-    if (std::llround(task.duration / task.reference_dt) < 1)
-      t.fail("reference_dt", "expected a sampling interval of at most twice task.duration (" +
-                                 format_number(task.duration) + " s), got " +
-                                 format_number(task.reference_dt));
-    if (!ik) {
-      task.damping = t.number_or("damping", task.damping, Rule::positive());
-      task.k_task = t.number_or("k_task", task.k_task, Rule::non_negative());
-    }
-    const std::string other = ik ? "ik" : "resolved_rate";
-    for (std::string_view key : {"ik_method", "damping", "k_task"}) {
-      const bool for_ik = key == "ik_method";
-      if (for_ik != ik)
-        hints.push_back(
-            {key, "only used with conversion = " + in_quotes(for_ik ? "ik" : "resolved_rate") +
-                      ", not " + in_quotes(other)});
+void read_settings(TableReader& t, const TaskContext&, MultiTargetReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  const std::string expected =
+      "a non-empty array of targets (each " + std::string(kTargetShape) + ")";
+  const ValueReader v = t.value("targets", expected);
+  if (v.kind() != ValueKind::array) v.fail_expected(expected);
+  for (const ValueReader& e : v.elements())
+    task.targets.push_back(read_target(e));
+  if (task.targets.empty()) v.fail_expected(expected);
+  if (std::optional<ValueReader> a = t.optional_value("active")) {
+    const Rule index = Rule::between(0.0, static_cast<double>(task.targets.size() - 1));
+    const std::string expected_index = index.describe(true) + " (an index into the " +
+                                       std::to_string(task.targets.size()) + " targets)";
+    try {
+      task.active = static_cast<int>(a->integer(index));
+    } catch (const InputError&) {
+      a->fail_expected(expected_index);
     }
   }
-  if (task.type == TaskType::periodic_curve)
-    for (const CurveKeyUse& u : curve_key_uses())
-      if (!curve_uses(task.curve.type, u.key)) {
-        std::vector<std::string_view> names;
-        for (CurveType c : u.curves)
-          names.push_back(to_string(c));
-        hints.push_back({u.key, "not used by curve " + in_quotes(to_string(task.curve.type)) +
-                                    " (it is a key of: " + joined(names, false) + ")"});
-      }
-  for (const TaskKeyUse& u : task_key_uses())
-    if (!task_uses(task.type, u.key)) {
+}
+
+void read_settings(TableReader& t, const TaskContext& c, PeriodicCurveTask& task) {
+  task.curve = read_curve(t, c.duration);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, TrajectoryTrackingTaskSpec& task) {
+  task.file = read_task_file(t, c.base_dir);
+  task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, JointTrajectoryTrackingTaskSpec& task) {
+  task.file = read_task_file(t, c.base_dir);
+  task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, JointReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  task.q_target_deg = t.numbers("q_target", c.dof, Rule::any(), kPerJoint);
+}
+
+/// conversion, ik_method / damping and k_task, reference_dt; a key of the other conversion
+/// gets a hint.
+TaskToJoints read_to_joints(TableReader& t, double duration, std::vector<KeyHint>& hints) {
+  TaskToJoints to;
+  const Conversion conversion = conversions().optional(t, "conversion", to.conversion());
+  const bool ik = conversion == Conversion::ik;
+  if (ik)
+    to.method =
+        IkConversion{.ik_method = ik_methods().optional(t, "ik_method", IkConversion{}.ik_method)};
+  to.reference_dt = t.number_or("reference_dt", to.reference_dt, Rule::positive());
+  // The reference is sampled at round(duration / reference_dt) + 1 times: at least 2.
+  if (std::llround(duration / to.reference_dt) < 1)
+    t.fail("reference_dt", "expected a sampling interval of at most twice task.duration (" +
+                               format_number(duration) + " s), got " +
+                               format_number(to.reference_dt));
+  if (!ik) {
+    ResolvedRateConversion rr;
+    rr.damping = t.number_or("damping", rr.damping, Rule::positive());
+    rr.k_task = t.number_or("k_task", rr.k_task, Rule::non_negative());
+    to.method = rr;
+  }
+  const std::string other = ik ? "ik" : "resolved_rate";
+  for (std::string_view key : {"ik_method", "damping", "k_task"}) {
+    const bool for_ik = key == "ik_method";
+    if (for_ik != ik)
+      hints.push_back(
+          {key, "only used with conversion = " + in_quotes(for_ik ? "ik" : "resolved_rate") +
+                    ", not " + in_quotes(other)});
+  }
+  return to;
+}
+
+/// Hints for the curve keys the task's curve does not read.
+void add_curve_hints(const CurveParams& curve, std::vector<KeyHint>& hints) {
+  for (const CurveKeyUse& u : curve_key_uses())
+    if (!curve_uses(curve.type, u.key)) {
       std::vector<std::string_view> names;
-      for (TaskType type : u.types)
-        names.push_back(to_string(type));
-      hints.push_back({u.key, "not used by task type " + in_quotes(to_string(task.type)) +
+      for (CurveType c : u.curves)
+        names.push_back(to_string(c));
+      hints.push_back({u.key, "not used by curve " + in_quotes(to_string(curve.type)) +
                                   " (it is a key of: " + joined(names, false) + ")"});
     }
+}
+
+TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton, const fs::path& base_dir) {
+  TaskSpec task;
+  const TaskType type = task_types().required(t, "type");
+  task.duration = t.number_or("duration", task.duration, Rule::positive());
+  task.settings = default_alternative<TaskFileSettings>(static_cast<std::size_t>(type));
+  const TaskContext context{skeleton.links.size(), task.duration, base_dir};
+  std::vector<KeyHint> hints;
+  std::visit(
+      [&](auto& settings) {
+        read_settings(t, context, settings);
+        if constexpr (ConvertsToJoints<std::decay_t<decltype(settings)>>)
+          settings.to_joints = read_to_joints(t, task.duration, hints);
+      },
+      task.settings);
+  if (const auto* curve = std::get_if<PeriodicCurveTask>(&task.settings))
+    add_curve_hints(curve->curve, hints);
+  for (KeyHint& h : other_type_hints<TaskFileSettings>(type, "task type"))
+    hints.push_back(std::move(h));
   for (std::string_view key : {"dt", "enforce_limits", "gravity"})
     hints.push_back({key, belongs_in("simulator", "task")});
   finish_with_hints(t, hints);
@@ -483,44 +528,38 @@ SimulatorSpec read_simulator(TableReader* t) {
   return sim;
 }
 
-constexpr std::string_view kMpcKeys[] = {
-    "horizon", "q_weight",     "dq_weight", "tau_weight",  "terminal_weight",
-    "tau_max", "limit_weight", "max_iter",  "hard_limits", "endpoint_weight"};
-constexpr std::string_view kPdKeys[] = {"kp", "kd"};
+/// kp and kd of the PD-type controllers (their defaults are the struct's).
+template <class Gains>
+void read_settings(TableReader& t, std::size_t n, Gains& c) {
+  c.kp = gains_or(t, "kp", c.kp, n, Rule::non_negative());
+  c.kd = gains_or(t, "kd", c.kd, n, Rule::non_negative());
+}
+
+void read_settings(TableReader& t, std::size_t n, MpcSettings& c) {
+  c.horizon = int_or(t, "horizon", c.horizon, Rule::at_least(1));
+  c.q_weight = gains_or(t, "q_weight", c.q_weight, n, Rule::non_negative());
+  c.dq_weight = gains_or(t, "dq_weight", c.dq_weight, n, Rule::non_negative());
+  c.tau_weight = t.number_or("tau_weight", c.tau_weight, Rule::non_negative());
+  c.terminal_weight = gains_or(t, "terminal_weight", c.terminal_weight, n, Rule::non_negative());
+  c.tau_max = gains_or(t, "tau_max", c.tau_max, n, Rule::positive());
+  c.limit_weight = t.number_or("limit_weight", c.limit_weight, Rule::non_negative());
+  c.max_iter = int_or(t, "max_iter", c.max_iter, Rule::at_least(1));
+  c.hard_limits = t.boolean_or("hard_limits", c.hard_limits);
+  c.endpoint_weight = t.number_or("endpoint_weight", c.endpoint_weight, Rule::non_negative());
+}
 
 ControllerSpec read_controller(TableReader& t, std::size_t n) {
   ControllerSpec c;
-  c.type = controller_types().required(t, "type");
-  const bool mpc = c.type == ControllerType::mpc;
-  if (mpc) {
-    c.horizon = int_or(t, "horizon", c.horizon, Rule::at_least(1));
-    c.q_weight = gains_or(t, "q_weight", c.q_weight, n, Rule::non_negative());
-    c.dq_weight = gains_or(t, "dq_weight", c.dq_weight, n, Rule::non_negative());
-    c.tau_weight = t.number_or("tau_weight", c.tau_weight, Rule::non_negative());
-    c.terminal_weight = gains_or(t, "terminal_weight", c.terminal_weight, n, Rule::non_negative());
-    c.tau_max = gains_or(t, "tau_max", c.tau_max, n, Rule::positive());
-    c.limit_weight = t.number_or("limit_weight", c.limit_weight, Rule::non_negative());
-    c.max_iter = int_or(t, "max_iter", c.max_iter, Rule::at_least(1));
-    c.hard_limits = t.boolean_or("hard_limits", c.hard_limits);
-    c.endpoint_weight = t.number_or("endpoint_weight", c.endpoint_weight, Rule::non_negative());
-  } else {
-    const auto [kp, kd] = default_gains(c.type);
-    c.kp = gains_or(t, "kp", {kp}, n, Rule::non_negative());
-    c.kd = gains_or(t, "kd", {kd}, n, Rule::non_negative());
-  }
+  const ControllerType type = controller_types().required(t, "type");
+  c.settings = default_alternative<ControllerSettings>(static_cast<std::size_t>(type));
+  std::visit([&](auto& settings) { read_settings(t, n, settings); }, c.settings);
   if (std::optional<TableReader> m = t.optional_table("model_error")) {
-    c.mass_scale = m->number_or("mass_scale", c.mass_scale, Rule::positive());
-    c.inertia_scale = m->number_or("inertia_scale", c.inertia_scale, Rule::positive());
+    ModelError& e = c.model_error;
+    e.mass_scale = m->number_or("mass_scale", e.mass_scale, Rule::positive());
+    e.inertia_scale = m->number_or("inertia_scale", e.inertia_scale, Rule::positive());
     m->finish();
   }
-  std::vector<KeyHint> hints;
-  const std::string pd_types = "computed_torque, inverse_dynamics_pd, joint_pd";
-  const std::string here = "not used by controller type " + in_quotes(to_string(c.type));
-  for (std::string_view key : kMpcKeys)
-    if (!mpc) hints.push_back({key, here + " (it is a key of: mpc)"});
-  for (std::string_view key : kPdKeys)
-    if (mpc) hints.push_back({key, here + " (it is a key of: " + pd_types + ")"});
-  finish_with_hints(t, hints);
+  finish_with_hints(t, other_type_hints<ControllerSettings>(type, "controller type"));
   return c;
 }
 
@@ -531,8 +570,8 @@ std::vector<Disturbance> read_disturbances(TableReader& root) {
     dist.start = d.number("start");
     dist.stop = d.number("stop");
     if (!(dist.start <= dist.stop))
-      d.fail("stop", "expected stop >= start, got start = " + detail::format_number(dist.start) +
-                         " and stop = " + detail::format_number(dist.stop));
+      d.fail("stop", "expected stop >= start, got start = " + format_number(dist.start) +
+                         " and stop = " + format_number(dist.stop));
     dist.force = d.vec2("force");
     d.finish();
     out.push_back(dist);
@@ -559,39 +598,14 @@ RenderSpec read_render(TableReader* t) {
   return r;
 }
 
-const std::vector<std::string_view>& metric_names() {
-  static const std::vector<std::string_view> names = [] {
-    std::vector<std::string_view> out;
-    for (const MetricPath& m : known_metrics())
-      out.push_back(m.name);
-    return out;
-  }();
-  return names;
-}
-
-[[noreturn]] void unknown_metric(const ValueReader& v, const std::string& name) {
-  const std::vector<std::string_view> matches = close_matches(name, metric_names());
-  if (!matches.empty())
-    v.fail("unknown metric path " + in_quotes(name) + "; " + did_you_mean(matches));
-  v.fail("unknown metric path " + in_quotes(name) +
-         "; expected one of: " + joined(metric_names(), false));
-}
-
-bool is_metric_group(const std::string& prefix) {
-  for (std::string_view m : metric_names())
-    if (m.size() > prefix.size() && m.substr(0, prefix.size()) == prefix && m[prefix.size()] == '.')
-      return true;
-  return false;
-}
-
 /// The thresholds of `t`, whose keys are metric paths below `prefix` (dotted keys make nested
-/// tables: `endpoint.final_error = 1` is the table endpoint with the key final_error).
+/// tables: `endpoint.final_error = 1` is the table endpoint with the key final_error). Only
+/// the syntax is checked here; report::check_threshold_metrics checks the paths and kinds.
 void read_thresholds(TableReader& t, const std::string& prefix, std::vector<ThresholdSpec>& out) {
   for (const std::string& key : t.keys()) {
     const ValueReader v = *t.optional_value(key);
     const std::string name = prefix.empty() ? key : prefix + "." + key;
     if (v.kind() == ValueKind::table) {
-      if (!is_metric_group(name)) unknown_metric(v, name);
       TableReader group = v.table();
       if (group.keys().empty())
         v.fail("expected thresholds of the metrics " + in_quotes(name + ".*") +
@@ -600,22 +614,17 @@ void read_thresholds(TableReader& t, const std::string& prefix, std::vector<Thre
       group.finish();
       continue;
     }
-    const MetricPath* metric = find_metric(name);
-    if (metric == nullptr) unknown_metric(v, name);
     for (const ThresholdSpec& other : out)
       if (other.metric == name)
         v.fail("a second threshold for metric " + in_quotes(name) + "; give each metric one");
-    ThresholdSpec th;
-    th.metric = name;
-    if (metric->kind == MetricKind::boolean) {
-      if (v.kind() != ValueKind::boolean)
-        v.fail_expected("true or false (" + in_quotes(name) + " is a boolean metric)");
+    ThresholdSpec th{.metric = name, .where = v.location()};
+    if (v.kind() == ValueKind::boolean)
       th.equals = v.boolean();
-    } else {
-      if (v.kind() != ValueKind::number)
-        v.fail_expected("a number (the largest allowed value of " + in_quotes(name) + ")");
+    else if (v.kind() == ValueKind::number)
       th.max = v.number();
-    }
+    else
+      v.fail_expected("a number (the largest allowed value of " + in_quotes(name) +
+                      ") or true or false (for a boolean metric)");
     out.push_back(std::move(th));
   }
 }
@@ -717,11 +726,12 @@ auto located(const std::string& source_name, F f) {
 }
 
 void store_absolute_task_file(TaskSpec& task, const fs::path& base_dir) {
-  if (task.file.empty() || base_dir.empty() || fs::path(task.file).is_absolute()) return;
+  std::string* file = recording_file(task);
+  if (!file || file->empty() || base_dir.empty() || fs::path(*file).is_absolute()) return;
   std::error_code ec;
-  fs::path p = fs::absolute(base_dir / task.file, ec);
-  if (ec) p = base_dir / task.file;
-  task.file = p.lexically_normal().string();
+  fs::path p = fs::absolute(base_dir / *file, ec);
+  if (ec) p = base_dir / *file;
+  *file = p.lexically_normal().string();
 }
 
 void read_override(TableReader& root, Scenario& s, std::string_view section,
@@ -790,7 +800,8 @@ Scenario load_scenario(const fs::path& file) {
 }
 
 fs::path resolve_task_file(const Scenario& s, const fs::path& scenario_dir) {
-  return resolve_file(scenario_dir, s.task.file);
+  const std::string* file = recording_file(s.task);
+  return file ? resolve_file(scenario_dir, *file) : fs::path();
 }
 
 void make_task_file_absolute(Scenario& s, const fs::path& scenario_dir) {
@@ -832,8 +843,7 @@ void override_pose(Scenario& s, const std::vector<double>& q_deg) {
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(q_deg[i]))
       throw std::invalid_argument("--pose: expected finite angles (degrees), got " +
-                                  detail::format_number(q_deg[i]) + " for joint " +
-                                  std::to_string(i + 1));
+                                  format_number(q_deg[i]) + " for joint " + std::to_string(i + 1));
   s.initial.q_deg = q_deg;
 }
 

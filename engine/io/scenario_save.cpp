@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 
 /// A double that TOML reads back as exactly `v`: the shortest round-trip digits, with ".0"
 /// added when they would otherwise read as an integer ("200" → "200.0").
-std::string number(double v) { return toml_double(v); }
+std::string number(double v) {
+  return toml_double(v);
+}
 
 std::string integer(long long v) {
   return std::to_string(v);
@@ -106,16 +108,6 @@ void write_initial(Writer& w, const Scenario& s) {
   w.key("dq", list(dq));
 }
 
-bool uses_schedule(TaskType t) {
-  return t == TaskType::reaching || t == TaskType::multi_target_reaching ||
-         t == TaskType::joint_reaching;
-}
-
-bool uses_conversion(TaskType t) {
-  return t == TaskType::reaching || t == TaskType::multi_target_reaching ||
-         t == TaskType::periodic_curve || t == TaskType::trajectory_tracking;
-}
-
 void write_curve(Writer& w, const CurveParams& c) {
   w.key("curve", string(to_string(c.type), "task.curve"));
   w.key("center", vec2(c.center));
@@ -144,50 +136,71 @@ void write_curve(Writer& w, const CurveParams& c) {
   w.key("period", number(c.period));
 }
 
-void write_task(Writer& w, const TaskSpec& t) {
-  w.section("[task]");
-  w.key("type", string(to_string(t.type), "task.type"));
-  w.key("duration", number(t.duration));
-  if (uses_schedule(t.type)) w.key("schedule", string(to_string(t.schedule), "task.schedule"));
-  switch (t.type) {
-    case TaskType::reaching:
-      if (t.target) w.key("target", target_table(*t.target, "task.target"));
-      break;
-    case TaskType::multi_target_reaching:
-      w.line("targets = [");
-      for (std::size_t i = 0; i < t.targets.size(); ++i)
-        w.line("  " + target_table(t.targets[i], "task.targets[" + std::to_string(i) + "]") + ",");
-      w.line("]");
-      w.key("active", integer(t.active));
-      break;
-    case TaskType::periodic_curve:
-      write_curve(w, t.curve);
-      break;
-    case TaskType::trajectory_tracking:
-    case TaskType::joint_trajectory_tracking:
-      w.key("file", string(t.file, "task.file"));
-      w.key("interpolator", string(to_string(t.interpolator), "task.interpolator"));
-      break;
-    case TaskType::joint_reaching:
-      w.key("q_target", list(t.q_target_deg));
-      break;
+void write_schedule(Writer& w, Schedule schedule) {
+  w.key("schedule", string(to_string(schedule), "task.schedule"));
+}
+
+void write_recording(Writer& w, const std::string& file, Interpolator interpolator) {
+  w.key("file", string(file, "task.file"));
+  w.key("interpolator", string(to_string(interpolator), "task.interpolator"));
+}
+
+/// The keys of each task type, after type and duration.
+struct TaskWriter {
+  Writer& w;
+  void operator()(const ReachingTaskSpec& t) const {
+    write_schedule(w, t.schedule);
+    if (t.target) w.key("target", target_table(*t.target, "task.target"));
   }
-  if (uses_conversion(t.type)) {
-    w.key("conversion", string(to_string(t.conversion), "task.conversion"));
-    if (t.conversion == Conversion::ik)
-      w.key("ik_method", string(to_string(t.ik_method), "task.ik_method"));
-    w.key("reference_dt", number(t.reference_dt));
-    if (t.conversion == Conversion::resolved_rate) {
-      w.key("damping", number(t.damping));
-      w.key("k_task", number(t.k_task));
-    }
+  void operator()(const MultiTargetReachingTaskSpec& t) const {
+    write_schedule(w, t.schedule);
+    w.line("targets = [");
+    for (std::size_t i = 0; i < t.targets.size(); ++i)
+      w.line("  " + target_table(t.targets[i], "task.targets[" + std::to_string(i) + "]") + ",");
+    w.line("]");
+    w.key("active", integer(t.active));
+  }
+  void operator()(const PeriodicCurveTask& t) const { write_curve(w, t.curve); }
+  void operator()(const TrajectoryTrackingTaskSpec& t) const {
+    write_recording(w, t.file, t.interpolator);
+  }
+  void operator()(const JointTrajectoryTrackingTaskSpec& t) const {
+    write_recording(w, t.file, t.interpolator);
+  }
+  void operator()(const JointReachingTaskSpec& t) const {
+    write_schedule(w, t.schedule);
+    w.key("q_target", list(t.q_target_deg));
+  }
+};
+
+void write_to_joints(Writer& w, const TaskToJoints& to) {
+  w.key("conversion", string(to_string(to.conversion()), "task.conversion"));
+  if (const auto* ik = std::get_if<IkConversion>(&to.method))
+    w.key("ik_method", string(to_string(ik->ik_method), "task.ik_method"));
+  w.key("reference_dt", number(to.reference_dt));
+  if (const auto* rr = std::get_if<ResolvedRateConversion>(&to.method)) {
+    w.key("damping", number(rr->damping));
+    w.key("k_task", number(rr->k_task));
   }
 }
 
-void write_controller(Writer& w, const ControllerSpec& c) {
-  w.section("[controller]");
-  w.key("type", string(to_string(c.type), "controller.type"));
-  if (c.type == ControllerType::mpc) {
+void write_task(Writer& w, const TaskSpec& t) {
+  w.section("[task]");
+  w.key("type", string(to_string(t.type()), "task.type"));
+  w.key("duration", number(t.duration));
+  std::visit(TaskWriter{w}, t.settings);
+  if (const TaskToJoints* to = task_to_joints(t)) write_to_joints(w, *to);
+}
+
+/// The keys of each controller type, after type.
+struct ControllerWriter {
+  Writer& w;
+  template <class Gains>
+  void operator()(const Gains& c) const {
+    w.key("kp", gain(c.kp));
+    w.key("kd", gain(c.kd));
+  }
+  void operator()(const MpcSettings& c) const {
     w.key("horizon", integer(c.horizon));
     w.key("q_weight", gain(c.q_weight));
     w.key("dq_weight", gain(c.dq_weight));
@@ -198,13 +211,16 @@ void write_controller(Writer& w, const ControllerSpec& c) {
     w.key("max_iter", integer(c.max_iter));
     w.key("hard_limits", boolean(c.hard_limits));
     w.key("endpoint_weight", number(c.endpoint_weight));
-  } else {
-    w.key("kp", gain(c.kp));
-    w.key("kd", gain(c.kd));
   }
+};
+
+void write_controller(Writer& w, const ControllerSpec& c) {
+  w.section("[controller]");
+  w.key("type", string(to_string(c.type()), "controller.type"));
+  std::visit(ControllerWriter{w}, c.settings);
   w.section("[controller.model_error]");
-  w.key("mass_scale", number(c.mass_scale));
-  w.key("inertia_scale", number(c.inertia_scale));
+  w.key("mass_scale", number(c.model_error.mass_scale));
+  w.key("inertia_scale", number(c.model_error.inertia_scale));
 }
 
 }  // namespace

@@ -434,13 +434,17 @@ void write_state_log(const StateLog& log, std::ostream& out) {
   if (!out) throw std::ios_base::failure("write_state_log: the output stream failed");
 }
 
-StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string name) {
-  const std::vector<Member> members = unzip_members(bytes, name);
+namespace {
 
-  // Which member is which: time, metadata, channels (in archive order).
-  const Member* time_member = nullptr;
-  const Member* meta_member = nullptr;
-  std::vector<std::pair<std::string, const Member*>> channel_members;
+/// The members of an archive by role: time, metadata, channels (in archive order).
+struct ArchiveMembers {
+  const Member* time{nullptr};
+  const Member* meta{nullptr};
+  std::vector<std::pair<std::string, const Member*>> channels;
+};
+
+ArchiveMembers classify_members(const std::vector<Member>& members, const std::string& name) {
+  ArchiveMembers out;
   std::string listing;
   std::set<std::string> seen;
   for (const Member& m : members) {
@@ -452,38 +456,96 @@ StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string n
     const std::string stem = m.name.substr(0, m.name.size() - suffix);
     if (!seen.insert(m.name).second) throw LogFormatError(name, m.name, "duplicate member");
     if (stem == kTime) {
-      time_member = &m;
+      out.time = &m;
     } else if (stem == kMeta) {
-      meta_member = &m;
+      out.meta = &m;
     } else {
-      channel_members.emplace_back(stem, &m);
+      out.channels.emplace_back(stem, &m);
     }
   }
   if (listing.empty()) listing = "none";
-  if (!time_member)
+  if (!out.time)
     throw LogFormatError(name, "", "missing member time.npy (members: " + listing + ")");
-  if (!meta_member)
+  if (!out.meta)
     throw LogFormatError(name, "", "missing member __meta__.npy (members: " + listing + ")");
+  return out;
+}
 
-  const std::string time_name = time_member->name;
-  NpyArray time = decode_npy(time_member->bytes, name, time_name);
+/// The time member: a vector of N frame times.
+NpyArray decode_time(const Member& member, const std::string& name) {
+  NpyArray time = decode_npy(member.bytes, name, member.name);
   if (time.shape.size() != 1)
-    throw LogFormatError(name, time_name,
+    throw LogFormatError(name, member.name,
                          "expected shape (N,), got " + shape_to_string(time.shape));
-  const std::size_t frames = time.shape[0];
+  return time;
+}
 
-  // Metadata.
-  const std::string text = decode_npy_string(meta_member->bytes, name, kMetaMember);
-  MetaValue meta;
+/// The metadata member's TOML text, parsed.
+MetaValue decode_meta(const Member& member, const std::string& name) {
+  const std::string text = decode_npy_string(member.bytes, name, kMetaMember);
   try {
-    meta = meta_from_toml(text, kMetaMember);
+    return meta_from_toml(text, kMetaMember);
   } catch (const InputError& e) {
     throw LogFormatError(name, kMetaMember,
                          "TOML syntax error at line " + std::to_string(e.line()) + ", column " +
                              std::to_string(e.column()) + ": " + e.message());
   }
-  const MetaReader r(name);
-  StateLog log;
+}
+
+/// [channels]: each channel's description; keys this program does not read go to `unknown`.
+std::vector<std::pair<std::string, Description>> read_descriptions(const MetaReader& r,
+                                                                   const MetaValue& value,
+                                                                   Table& unknown) {
+  std::vector<std::pair<std::string, Description>> out;
+  Table unknown_channels;
+  for (const auto& [channel, d] : r.table(value, "channels")) {
+    const std::string path = "channels." + channel;
+    if (channel == kTime || channel == kMeta) {
+      // Not channels of a StateLog: kept as they are.
+      unknown_channels.emplace_back(channel, d);
+      continue;
+    }
+    Description desc;
+    Table unknown_keys;
+    for (const auto& [k, v] : r.table(d, path)) {
+      if (k == "unit") {
+        desc.unit = r.string(v, path + ".unit");
+      } else if (k == "label") {
+        desc.label = r.string(v, path + ".label");
+      } else if (k == "columns") {
+        desc.columns = r.strings(v, path + ".columns");
+      } else {
+        unknown_keys.emplace_back(k, v);
+      }
+    }
+    out.emplace_back(channel, std::move(desc));
+    if (!unknown_keys.empty()) unknown_channels.emplace_back(channel, std::move(unknown_keys));
+  }
+  if (!unknown_channels.empty()) unknown.emplace_back("channels", std::move(unknown_channels));
+  return out;
+}
+
+/// [skeleton]: the arm when it describes one; its other keys go to `unknown` at `at`.
+void read_log_skeleton(const MetaReader& r, const MetaValue& skeleton, StateLog& log,
+                       std::size_t at) {
+  Table unknown_keys;
+  const Table& t = skeleton.table();
+  const bool describes_arm = skeleton.find("links") || skeleton.find("base_length");
+  if (describes_arm) {
+    log.arm = read_skeleton(r, t, run_gravity(log.extra), unknown_keys);
+  } else {
+    unknown_keys = t;
+  }
+  Table& unknown = log.unknown.table();
+  if (!unknown_keys.empty())
+    unknown.insert(unknown.begin() + static_cast<std::ptrdiff_t>(at),
+                   {"skeleton", MetaValue(std::move(unknown_keys))});
+}
+
+/// The metadata into `log` (extra, version, created_at, producer, skeleton, unknown keys);
+/// returns the channel descriptions.
+std::vector<std::pair<std::string, Description>> read_meta(const MetaReader& r,
+                                                           const MetaValue& meta, StateLog& log) {
   Table& unknown = log.unknown.table();
   std::vector<std::pair<std::string, Description>> descriptions;
   const MetaValue* skeleton = nullptr;
@@ -509,69 +571,46 @@ StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string n
       skeleton = &value;
       skeleton_at = unknown.size();
     } else if (key == "channels") {
-      Table unknown_channels;
-      for (const auto& [channel, d] : r.table(value, key)) {
-        const std::string path = "channels." + channel;
-        if (channel == kTime || channel == kMeta) {
-          // Not channels of a StateLog: kept as they are.
-          unknown_channels.emplace_back(channel, d);
-          continue;
-        }
-        Description desc;
-        Table unknown_keys;
-        for (const auto& [k, v] : r.table(d, path)) {
-          if (k == "unit") {
-            desc.unit = r.string(v, path + ".unit");
-          } else if (k == "label") {
-            desc.label = r.string(v, path + ".label");
-          } else if (k == "columns") {
-            desc.columns = r.strings(v, path + ".columns");
-          } else {
-            unknown_keys.emplace_back(k, v);
-          }
-        }
-        descriptions.emplace_back(channel, std::move(desc));
-        if (!unknown_keys.empty()) unknown_channels.emplace_back(channel, std::move(unknown_keys));
-      }
-      if (!unknown_channels.empty()) unknown.emplace_back(key, std::move(unknown_channels));
+      descriptions = read_descriptions(r, value, unknown);
     } else if (key != "extra") {
       unknown.emplace_back(key, value);
     }
   }
   if (!have_version) r.fail("schema_version", "missing required key (expected 1)");
-  if (skeleton) {
-    Table unknown_keys;
-    const Table& t = skeleton->table();
-    const bool describes_arm = skeleton->find("links") || skeleton->find("base_length");
-    if (describes_arm) {
-      log.arm = read_skeleton(r, t, run_gravity(log.extra), unknown_keys);
-    } else {
-      unknown_keys = t;
-    }
-    if (!unknown_keys.empty())
-      unknown.insert(unknown.begin() + static_cast<std::ptrdiff_t>(skeleton_at),
-                     {"skeleton", MetaValue(std::move(unknown_keys))});
-  }
+  if (skeleton) read_log_skeleton(r, *skeleton, log, skeleton_at);
+  return descriptions;
+}
 
-  // Channels.
+/// The width of a channel member of `frames` rows: 0 for (N,), k for (N, k).
+int channel_width(const NpyArray& a, const Member& member, const std::string& name,
+                  std::size_t frames, const std::string& time_name) {
+  int width = 0;
+  if (a.shape.size() == 2) {
+    if (a.shape[1] == 0 || a.shape[1] > static_cast<std::size_t>(INT_MAX))
+      throw LogFormatError(
+          name, member.name,
+          "shape " + shape_to_string(a.shape) + " has an unusable number of columns");
+    width = static_cast<int>(a.shape[1]);
+  } else if (a.shape.size() != 1) {
+    throw LogFormatError(name, member.name,
+                         "expected shape (N,) or (N, k), got " + shape_to_string(a.shape));
+  }
+  if (a.shape[0] != frames)
+    throw LogFormatError(name, member.name,
+                         std::to_string(a.shape[0]) + " rows but " + time_name + " has " +
+                             std::to_string(frames) + " frames");
+  return width;
+}
+
+/// The channel members into `log`, described by `descriptions` (each must be used); returns
+/// their data in channel order.
+std::vector<std::vector<double>> read_channels(
+    const ArchiveMembers& members, std::vector<std::pair<std::string, Description>>& descriptions,
+    const MetaReader& r, const std::string& name, std::size_t frames, StateLog& log) {
   std::vector<std::vector<double>> data;
-  for (const auto& [channel, member] : channel_members) {
+  for (const auto& [channel, member] : members.channels) {
     NpyArray a = decode_npy(member->bytes, name, member->name);
-    int width = 0;
-    if (a.shape.size() == 2) {
-      if (a.shape[1] == 0 || a.shape[1] > static_cast<std::size_t>(INT_MAX))
-        throw LogFormatError(
-            name, member->name,
-            "shape " + shape_to_string(a.shape) + " has an unusable number of columns");
-      width = static_cast<int>(a.shape[1]);
-    } else if (a.shape.size() != 1) {
-      throw LogFormatError(name, member->name,
-                           "expected shape (N,) or (N, k), got " + shape_to_string(a.shape));
-    }
-    if (a.shape[0] != frames)
-      throw LogFormatError(name, member->name,
-                           std::to_string(a.shape[0]) + " rows but " + time_name + " has " +
-                               std::to_string(frames) + " frames");
+    const int width = channel_width(a, *member, name, frames, members.time->name);
     ChannelInfo info{channel, width, "", "", {}};
     for (auto& [described, d] : descriptions) {
       if (described != channel) continue;
@@ -592,6 +631,22 @@ StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string n
       r.fail("channels." + described,
              "describes a channel the archive does not have (no member " + described + ".npy)");
   }
+  return data;
+}
+
+}  // namespace
+
+StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string name) {
+  const std::vector<Member> unzipped = unzip_members(bytes, name);
+  const ArchiveMembers members = classify_members(unzipped, name);
+  NpyArray time = decode_time(*members.time, name);
+  const std::size_t frames = time.shape[0];
+  const MetaValue meta = decode_meta(*members.meta, name);
+  const MetaReader r(name);
+  StateLog log;
+  std::vector<std::pair<std::string, Description>> descriptions = read_meta(r, meta, log);
+  std::vector<std::vector<double>> data =
+      read_channels(members, descriptions, r, name, frames, log);
   log.set_time(std::move(time.data));
   for (std::size_t c = 0; c < data.size(); ++c)
     log.set_raw(static_cast<int>(c), std::move(data[c]));

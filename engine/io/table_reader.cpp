@@ -118,12 +118,6 @@ std::string choice_list(std::initializer_list<std::string_view> choices) {
 
 }  // namespace
 
-std::string format_number(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
 // ---------------------------------------------------------------------------------------------
 // Input toml++ 3.3 (Debian 12's) cannot take
 //
@@ -193,131 +187,171 @@ struct Guarded {
   std::vector<Replaced> replaced;
 };
 
-Guarded guard_toml(std::string_view text) {
+/// The lexer of guard_toml: one pass over the text, one method per lexical state.
+class TomlGuard {
+ public:
+  explicit TomlGuard(std::string_view text) : text_(text) {}
+
+  Guarded run() {
+    const std::size_t first = text_.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // toml++ skips a BOM
+    for (i_ = first; i_ < text_.size(); ++i_) {
+      const auto c = static_cast<unsigned char>(text_[i_]);
+      ++column_;
+      if (c == '\n') {
+        ++line_;
+        column_ = 0;
+        if (in_ == In::comment || in_ == In::basic || in_ == In::literal) in_ = In::code;
+        continue;
+      }
+      std::size_t len = 1;  // of the code point at i_
+      char32_t cp = c;
+      if (c >= 0x80) {
+        std::tie(cp, len) = decode_utf8(text_, i_);
+        if (cp == 0) continue;  // malformed: toml++'s own error
+      }
+      step(c, cp, len);
+      i_ += len - 1;
+    }
+    if (g_.changed) g_.text.append(text_.substr(copied_));
+    return std::move(g_);
+  }
+
+ private:
   enum class In { code, comment, basic, ml_basic, literal, ml_literal };
-  Guarded g;
-  In in = In::code;
-  bool trimming = false;  // after a line-ending backslash in a multi-line basic string
-  int line = 1;
-  int column = 0;          // of text[i], in code points (as toml++ counts)
-  std::size_t copied = 0;  // text[0, copied) is in g.text (once changed)
-  const auto replace = [&](std::size_t at, std::size_t len, int col, std::string message) {
-    g.text.append(text.substr(copied, at - copied));
-    g.text += kPlaceholder;
-    copied = at + len;
-    g.changed = true;
-    g.replaced.push_back({line, col, std::move(message)});
-  };
-  const auto shown = [&](std::size_t at, std::size_t len) {
-    return std::string(text.substr(at, len));
-  };
-  const auto run_of = [&](std::size_t i, char q) {
-    std::size_t n = 0;
-    while (i + n < text.size() && text[i + n] == q)
-      ++n;
-    return n;
-  };
-  const std::size_t first = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // toml++ skips a BOM
-  for (std::size_t i = first; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    ++column;
-    if (c == '\n') {
-      ++line;
-      column = 0;
-      if (in == In::comment || in == In::basic || in == In::literal) in = In::code;
-      continue;
-    }
-    std::size_t len = 1;  // of the code point at i
-    char32_t cp = c;
-    if (c >= 0x80) {
-      std::tie(cp, len) = decode_utf8(text, i);
-      if (cp == 0) continue;  // malformed: toml++'s own error
-    }
-    switch (in) {
+
+  void step(unsigned char c, char32_t cp, std::size_t len) {
+    switch (in_) {
       case In::code:
-        if (c >= 0x80)
-          replace(i, len, column,
-                  "unexpected character '" + shown(i, len) +
-                      "'; outside strings and comments TOML allows only ASCII characters");
-        else if (c == '#')
-          in = In::comment;
-        else if (c == '"' || c == '\'') {
-          const bool multi_line = run_of(i, static_cast<char>(c)) >= 3;
-          in = c == '"' ? (multi_line ? In::ml_basic : In::basic)
-                        : (multi_line ? In::ml_literal : In::literal);
-          if (multi_line) {
-            i += 2;
-            column += 2;
-          }
-        }
+        code(c, len);
         break;
       case In::comment:
         break;
       case In::basic:
-        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n' &&
-            static_cast<unsigned char>(text[i + 1]) < 0x80) {
-          ++i;  // an escaped ASCII character, '"' among them
-          ++column;
-        } else if (c == '"') {
-          in = In::code;
-        }
+        basic(c);
         break;
       case In::literal:
-        if (c == '\'') in = In::code;
+        if (c == '\'') in_ = In::code;
         break;
       case In::ml_literal:
-      case In::ml_basic: {
-        const char quote = in == In::ml_basic ? '"' : '\'';
-        if (trimming) {
-          if (c == ' ' || c == '\t' || c == '\r') continue;
-          const auto [space, works] = toml_non_ascii_space(cp);
-          if (space) {
-            i += len - 1;
-            continue;
-          }
-          if (!works) {
-            char code[16];
-            std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(cp));
-            replace(i, len, column,
-                    "the TOML library (toml++ 3.3) cannot read '" + shown(i, len) +
-                        "' as the first character after a line-ending backslash; put it on the "
-                        "backslash's line or write it as " +
-                        code);
-          }
-          trimming = false;
-        }
-        if (c == static_cast<unsigned char>(quote)) {
-          const std::size_t n = run_of(i, quote);
-          if (n >= 3) in = In::code;
-          i += n - 1;
-          column += static_cast<int>(n - 1);
-        } else if (c == '\\' && in == In::ml_basic) {
-          std::size_t k = i + 1;
-          while (k < text.size() && (text[k] == ' ' || text[k] == '\t'))
-            ++k;
-          if (k < text.size() && (text[k] == '\n' || text[k] == '\r')) {
-            trimming = true;  // the blanks up to the line break are skipped above
-          } else if (i + 1 < text.size() && text[i + 1] != '\n') {
-            ++column;
-            if (static_cast<unsigned char>(text[i + 1]) < 0x80) {
-              ++i;
-            } else {
-              const auto [next, next_len] = decode_utf8(text, i + 1);
-              if (next != 0 && !toml_non_ascii_space(next).second)
-                replace(i + 1, next_len, column,
-                        "Error while parsing string: unknown escape sequence '\\" +
-                            shown(i + 1, next_len) + "'");
-              i += next == 0 ? 1 : next_len;
-            }
-          }
-        }
+      case In::ml_basic:
+        if (trimming_ && trimmed(c, cp, len)) break;
+        multi_line(c);
         break;
+    }
+  }
+
+  /// Outside strings and comments: only ASCII; a comment or a string may start.
+  void code(unsigned char c, std::size_t len) {
+    if (c >= 0x80) {
+      replace(i_, len, column_,
+              "unexpected character '" + shown(i_, len) +
+                  "'; outside strings and comments TOML allows only ASCII characters");
+    } else if (c == '#') {
+      in_ = In::comment;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = run_of(i_, static_cast<char>(c)) >= 3;
+      in_ = c == '"' ? (multi ? In::ml_basic : In::basic) : (multi ? In::ml_literal : In::literal);
+      if (multi) {
+        i_ += 2;
+        column_ += 2;
       }
     }
-    i += len - 1;
   }
-  if (g.changed) g.text.append(text.substr(copied));
-  return g;
+
+  void basic(unsigned char c) {
+    if (c == '\\' && i_ + 1 < text_.size() && text_[i_ + 1] != '\n' &&
+        static_cast<unsigned char>(text_[i_ + 1]) < 0x80) {
+      ++i_;  // an escaped ASCII character, '"' among them
+      ++column_;
+    } else if (c == '"') {
+      in_ = In::code;
+    }
+  }
+
+  /// After a line-ending backslash: whether the character is blank space toml++ skips; a code
+  /// point its whitespace lookup cannot take is replaced.
+  bool trimmed(unsigned char c, char32_t cp, std::size_t len) {
+    if (c == ' ' || c == '\t' || c == '\r') return true;
+    const auto [space, works] = toml_non_ascii_space(cp);
+    if (space) return true;
+    if (!works) {
+      char code[16];
+      std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(cp));
+      replace(i_, len, column_,
+              "the TOML library (toml++ 3.3) cannot read '" + shown(i_, len) +
+                  "' as the first character after a line-ending backslash; put it on the "
+                  "backslash's line or write it as " +
+                  code);
+    }
+    trimming_ = false;
+    return false;
+  }
+
+  void multi_line(unsigned char c) {
+    const char quote = in_ == In::ml_basic ? '"' : '\'';
+    if (c == static_cast<unsigned char>(quote)) {
+      const std::size_t n = run_of(i_, quote);
+      if (n >= 3) in_ = In::code;
+      i_ += n - 1;
+      column_ += static_cast<int>(n - 1);
+    } else if (c == '\\' && in_ == In::ml_basic) {
+      multi_line_escape();
+    }
+  }
+
+  /// A backslash in a multi-line basic string: a line-ending one, or an escape whose
+  /// character toml++ cannot look up.
+  void multi_line_escape() {
+    std::size_t k = i_ + 1;
+    while (k < text_.size() && (text_[k] == ' ' || text_[k] == '\t'))
+      ++k;
+    if (k < text_.size() && (text_[k] == '\n' || text_[k] == '\r')) {
+      trimming_ = true;  // the blanks up to the line break are skipped by trimmed()
+      return;
+    }
+    if (i_ + 1 >= text_.size() || text_[i_ + 1] == '\n') return;
+    ++column_;
+    if (static_cast<unsigned char>(text_[i_ + 1]) < 0x80) {
+      ++i_;
+      return;
+    }
+    const auto [next, next_len] = decode_utf8(text_, i_ + 1);
+    if (next != 0 && !toml_non_ascii_space(next).second)
+      replace(i_ + 1, next_len, column_,
+              "Error while parsing string: unknown escape sequence '\\" + shown(i_ + 1, next_len) +
+                  "'");
+    i_ += next == 0 ? 1 : next_len;
+  }
+
+  void replace(std::size_t at, std::size_t len, int col, std::string message) {
+    g_.text.append(text_.substr(copied_, at - copied_));
+    g_.text += kPlaceholder;
+    copied_ = at + len;
+    g_.changed = true;
+    g_.replaced.push_back({line_, col, std::move(message)});
+  }
+  std::string shown(std::size_t at, std::size_t len) const {
+    return std::string(text_.substr(at, len));
+  }
+  std::size_t run_of(std::size_t i, char q) const {
+    std::size_t n = 0;
+    while (i + n < text_.size() && text_[i + n] == q)
+      ++n;
+    return n;
+  }
+
+  std::string_view text_;
+  Guarded g_;
+  In in_{In::code};
+  bool trimming_{false};  // after a line-ending backslash in a multi-line basic string
+  int line_{1};
+  int column_{0};          // of text_[i_], in code points (as toml++ counts)
+  std::size_t copied_{0};  // text_[0, copied_) is in g_.text (once changed)
+  std::size_t i_{0};
+};
+
+Guarded guard_toml(std::string_view text) {
+  return TomlGuard(text).run();
 }
 
 /// toml::parse, its error an InputError (told in guard_toml's words where it replaced a
@@ -397,13 +431,17 @@ std::string ValueReader::where() const {
   return doc_->file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + key_path_;
 }
 
+SourceLocation ValueReader::location() const {
+  const auto [line, column] = position(as_node(node_).source());
+  return SourceLocation{.file = doc_->file, .line = line, .column = column, .key_path = key_path_};
+}
+
 std::string ValueReader::describe() const {
   return describe_node(as_node(node_));
 }
 
 void ValueReader::fail(const std::string& message) const {
-  const auto [line, column] = position(as_node(node_).source());
-  throw InputError(doc_->file, line, column, key_path_, message);
+  location().fail(message);
 }
 
 void ValueReader::fail_expected(const std::string& expected) const {

@@ -37,8 +37,8 @@
 
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
-#include "engine/io/scenario_file.hpp"
 #include "engine/io/scenario.hpp"
+#include "engine/io/scenario_file.hpp"
 
 namespace {
 
@@ -110,17 +110,13 @@ void check_error(const InputError& e, std::string_view text) {
 /// reference, a small MPC. (Very long references are rejected up front by the engine, so they
 /// are cheap again.)
 bool cheap_to_build(const Scenario& s) {
-  using skelarm::TaskType;
-  const skelarm::TaskSpec& t = s.task;
   if (s.skeleton.links.size() > 6) return false;
-  const bool sampled = t.type == TaskType::reaching || t.type == TaskType::multi_target_reaching ||
-                       t.type == TaskType::periodic_curve ||
-                       t.type == TaskType::trajectory_tracking;
-  const double samples = t.duration / t.reference_dt;
-  if (sampled && samples > 400 && samples < 1e8) return false;
-  if (s.controller.type == skelarm::ControllerType::mpc &&
-      (s.controller.horizon > 20 || s.controller.max_iter > 50))
-    return false;
+  if (const skelarm::TaskToJoints* to = skelarm::task_to_joints(s.task)) {
+    const double samples = s.task.duration / to->reference_dt;
+    if (samples > 400 && samples < 1e8) return false;
+  }
+  if (const auto* mpc = std::get_if<skelarm::MpcSettings>(&s.controller.settings))
+    if (mpc->horizon > 20 || mpc->max_iter > 50) return false;
   return true;
 }
 
@@ -205,6 +201,11 @@ void check(const Scenario& s) {
   const skelarm::ArmModel arm = skelarm::build_arm(s);
   (void)skelarm::build_initial_state(s, arm);
   (void)skelarm::active_target(s);
+  try {
+    (void)skelarm::to_run_spec(s);
+  } catch (const std::invalid_argument& e) {
+    if (strict()) finding("to_run_spec rejects a scenario the loader accepted", e.what());
+  }
   build(s);
 }
 

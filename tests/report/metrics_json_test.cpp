@@ -172,10 +172,9 @@ TEST_CASE("metrics.json of reach.toml: schema, every metric path, thresholds", "
 
 TEST_CASE("metrics.json of an MPC reach has every metric path at its place", "[metrics]") {
   Scenario s = io::load_scenario(reach_file());
-  s.controller = ControllerSpec{};
-  s.controller.type = ControllerType::mpc;
-  s.controller.tau_max = {0.085};  // below the computed-torque peaks: some saturation
-  s.controller.hard_limits = true;
+  // tau_max below the computed-torque peaks: some saturation.
+  s.controller = ControllerSpec{.settings = MpcSettings{.tau_max = {0.085}, .hard_limits = true},
+                                .model_error = {}};
   s.simulator.dt = 0.05;
   const Ran r = run_and_measure(s);
   REQUIRE(r.run.status == RunStatus::ok);
@@ -205,7 +204,7 @@ TEST_CASE("metrics.json of an MPC reach has every metric path at its place", "[m
 TEST_CASE("metrics.json of a diverged run", "[metrics]") {
   Scenario s = io::load_scenario(reach_file());
   // The torque overflows to infinity within a few steps (hard stops would keep it finite).
-  s.controller.kp = {1e300};
+  std::get<ComputedTorqueSettings>(s.controller.settings).kp = {1e300};
   s.simulator.enforce_limits = false;
   const Ran r = run_and_measure(s);
   REQUIRE(r.run.status == RunStatus::diverged);

@@ -103,7 +103,7 @@ TEST_CASE("metrics of a computed-torque reach.toml run match the reference figur
   const nlohmann::json* run = reach_run(*ref);
   REQUIRE(run != nullptr);
   const Scenario s = io::load_scenario(test::reference_path("examples/reach.toml"));
-  REQUIRE(s.controller.type == ControllerType::computed_torque);
+  REQUIRE(s.controller.type() == ControllerType::computed_torque);
   BuiltRun built = build_run(s);
   const ControlledRun result =
       simulate_controlled(built.plant, built.initial, *built.controller, built.options);

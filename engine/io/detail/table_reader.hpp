@@ -27,6 +27,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/base/text.hpp"
 #include "engine/io/input_error.hpp"
 
 namespace skelarm::io::detail {
@@ -56,9 +57,6 @@ struct NumberRule {
   std::string describe(bool integer = false) const;
 };
 
-/// Shortest text that reads back as the same double ("-1", "0.1", "1e-06"), for messages.
-std::string format_number(double v);
-
 /// The TOML type of a value, as far as the loaders care (integers and floats are both numbers).
 enum class ValueKind { number, string, boolean, array, table, date_time };
 
@@ -74,6 +72,8 @@ class ValueReader {
   const std::string& file() const;
   /// "file:line:column: key.path" — the prefix of a message (or warning) about this value.
   std::string where() const;
+  /// This value's place in its file, for a check made after loading.
+  SourceLocation location() const;
   /// What the value is, as messages say after "got": "-1", "a string \"abc\"", "a table", …
   std::string describe() const;
 

@@ -7,26 +7,33 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/units.hpp"
+#include "engine/io/metric_paths.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "engine/io/metric_paths.hpp"
 #include "scenario_test_support.hpp"
-#include "test_support.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using skelarm::ComputedTorqueSettings;
 using skelarm::ControllerType;
 using skelarm::CurveType;
+using skelarm::PeriodicCurveTask;
+using skelarm::ReachingTaskSpec;
 using skelarm::Scenario;
 using skelarm::TaskType;
 using skelarm::io::InputError;
 using skelarm::io::load_scenario;
 using skelarm::io::parse_scenario;
+using skelarm::test::controller_of;
 using skelarm::test::kMinimal;
 using skelarm::test::kTwoLinks;
 using skelarm::test::scenario_error;
+using skelarm::test::task_file;
+using skelarm::test::task_of;
 using skelarm::test::with_task;
 
 fs::path examples_dir() {
@@ -78,19 +85,19 @@ TEST_CASE("reference examples: scenarios load unchanged, robots and endpoint con
   CHECK(reach.skeleton.links.size() == 2);
   CHECK(reach.initial.q_deg == std::vector<double>{34.4, 57.3});
   CHECK(reach.initial.dq_deg == std::vector<double>{0.0, 0.0});
-  CHECK(reach.task.type == TaskType::reaching);
-  REQUIRE(reach.task.target);
-  CHECK(reach.task.target->pos == Eigen::Vector2d(0.55, 1.21));
-  CHECK(reach.task.target->tolerance == 0.02);
-  CHECK(reach.task.target->color == "purple");
-  CHECK(reach.task.target->label.empty());
+  CHECK(reach.task.type() == TaskType::reaching);
+  REQUIRE(task_of<ReachingTaskSpec>(reach).target);
+  CHECK(task_of<ReachingTaskSpec>(reach).target->pos == Eigen::Vector2d(0.55, 1.21));
+  CHECK(task_of<ReachingTaskSpec>(reach).target->tolerance == 0.02);
+  CHECK(task_of<ReachingTaskSpec>(reach).target->color == "purple");
+  CHECK(task_of<ReachingTaskSpec>(reach).target->label.empty());
   CHECK(reach.task.duration == 2.0);
-  CHECK(reach.task.schedule == skelarm::Schedule::minimum_jerk);
+  CHECK(task_of<ReachingTaskSpec>(reach).schedule == skelarm::Schedule::minimum_jerk);
   CHECK(reach.simulator.dt == 0.002);
   CHECK(reach.simulator.enforce_limits);
-  CHECK(reach.controller.type == ControllerType::computed_torque);
-  CHECK(reach.controller.kp == std::vector<double>{200.0});
-  CHECK(reach.controller.kd == std::vector<double>{30.0});
+  CHECK(reach.controller.type() == ControllerType::computed_torque);
+  CHECK(controller_of<ComputedTorqueSettings>(reach).kp == std::vector<double>{200.0});
+  CHECK(controller_of<ComputedTorqueSettings>(reach).kd == std::vector<double>{30.0});
 
   const Scenario reach4 = load_scenario(examples_dir() / "reach_four_dof_robot.toml");
   CHECK(reach4.skeleton.links.size() == 4);
@@ -98,21 +105,21 @@ TEST_CASE("reference examples: scenarios load unchanged, robots and endpoint con
   CHECK(reach4.task.duration == 5.0);
 
   const Scenario curve = load_scenario(examples_dir() / "periodic_curve.toml");
-  CHECK(curve.task.type == TaskType::periodic_curve);
-  CHECK(curve.task.curve.type == CurveType::ellipse);
-  CHECK(curve.task.curve.center == Eigen::Vector2d(0.9, 0.0));
-  CHECK(curve.task.curve.a == 0.4);
-  CHECK(curve.task.curve.b == 0.25);
-  CHECK(curve.task.curve.period == 2.0);
+  CHECK(curve.task.type() == TaskType::periodic_curve);
+  CHECK(task_of<PeriodicCurveTask>(curve).curve.type == CurveType::ellipse);
+  CHECK(task_of<PeriodicCurveTask>(curve).curve.center == Eigen::Vector2d(0.9, 0.0));
+  CHECK(task_of<PeriodicCurveTask>(curve).curve.a == 0.4);
+  CHECK(task_of<PeriodicCurveTask>(curve).curve.b == 0.25);
+  CHECK(task_of<PeriodicCurveTask>(curve).curve.period == 2.0);
   CHECK(curve.task.duration == 4.0);
   CHECK(curve.simulator.dt == 0.005);
-  CHECK(curve.controller.kp == std::vector<double>{400.0});
+  CHECK(controller_of<ComputedTorqueSettings>(curve).kp == std::vector<double>{400.0});
 
   const Scenario rose = load_scenario(examples_dir() / "periodic_curve_four_dof_robot.toml");
-  CHECK(rose.task.curve.type == CurveType::rose);
-  CHECK(rose.task.curve.k == 5.0);
-  CHECK(rose.task.curve.a == 0.2);
-  CHECK(rose.task.curve.period == 10.0);
+  CHECK(task_of<PeriodicCurveTask>(rose).curve.type == CurveType::rose);
+  CHECK(task_of<PeriodicCurveTask>(rose).curve.k == 5.0);
+  CHECK(task_of<PeriodicCurveTask>(rose).curve.a == 0.2);
+  CHECK(task_of<PeriodicCurveTask>(rose).curve.period == 10.0);
 
   // The reference implementation's endpoint controller: the engine's "not supported" message.
   CHECK(example_error("multi_target.toml") ==
@@ -170,8 +177,15 @@ TEST_CASE("a trajectory-tracking scenario runs on the reference recording", "[io
                              "[controller]\ntype = \"inverse_dynamics_pd\"\n";
     skelarm::test::write_text(dir.path() / "track.toml", text);
     const Scenario s = load_scenario(dir.path() / "track.toml");
-    CHECK(s.task.file == "demo.sklog.npz");
-    CHECK(s.task.interpolator == skelarm::Interpolator::cubic_spline);
+    CHECK(task_file(s) == "demo.sklog.npz");
+    CHECK(std::visit(
+        [](const auto& t) {
+          if constexpr (requires { t.interpolator; })
+            return t.interpolator == skelarm::Interpolator::cubic_spline;
+          else
+            return false;
+        },
+        s.task.settings));
     const fs::path file = skelarm::io::resolve_task_file(s, dir.path());
     CHECK(file == dir.path() / "demo.sklog.npz");
     const skelarm::StateLog log = skelarm::io::read_state_log(file);
@@ -191,13 +205,15 @@ TEST_CASE("resolved defaults: every key the spec defaults is filled in", "[io][s
   CHECK(s.initial.q_deg == std::vector<double>{0.0, 0.0});
   CHECK(s.initial.dq_deg == std::vector<double>{0.0, 0.0});
   CHECK(s.task.duration == 2.0);
-  CHECK(s.task.schedule == skelarm::Schedule::minimum_jerk);
-  CHECK(s.task.ik_method == skelarm::IkMethod::lm_sugihara);
-  CHECK(s.task.reference_dt == 0.02);
-  CHECK(s.task.conversion == skelarm::Conversion::ik);
-  CHECK(s.task.target->color == "purple");
-  CHECK_FALSE(s.task.target->tolerance);  // the spec gives none (the metrics use 0.02)
-  CHECK(s.task.curve == skelarm::CurveParams{});
+  const ReachingTaskSpec& reaching = task_of<ReachingTaskSpec>(s);
+  CHECK(reaching.schedule == skelarm::Schedule::minimum_jerk);
+  CHECK(reaching.to_joints == skelarm::TaskToJoints{});
+  CHECK(std::get<skelarm::IkConversion>(reaching.to_joints.method).ik_method ==
+        skelarm::IkMethod::lm_sugihara);
+  CHECK(reaching.to_joints.reference_dt == 0.02);
+  CHECK(reaching.to_joints.conversion() == skelarm::Conversion::ik);
+  CHECK(reaching.target->color == "purple");
+  CHECK_FALSE(reaching.target->tolerance);  // the spec gives none (the metrics use 0.02)
   CHECK(s.simulator == skelarm::SimulatorSpec{});
   CHECK(s.simulator.dt == 0.002);
   CHECK(s.disturbances.empty());
@@ -230,8 +246,8 @@ type = "joint_pd"
     CHECK(legacy.skeleton.links[0].q0_deg == 25.0);
     CHECK_FALSE(legacy.skeleton.links[1].q0_deg);
     CHECK(legacy.initial.q_deg == std::vector<double>{25.0, 0.0});
-    CHECK(legacy.controller.kp == std::vector<double>{300.0});
-    CHECK(legacy.controller.kd == std::vector<double>{40.0});
+    CHECK(controller_of<skelarm::JointPdSettings>(legacy).kp == std::vector<double>{300.0});
+    CHECK(controller_of<skelarm::JointPdSettings>(legacy).kd == std::vector<double>{40.0});
   }
   SECTION("gains default per controller type; scalars stay one value, lists one per joint") {
     const auto controller = [](const std::string& body) {
@@ -240,32 +256,36 @@ type = "joint_pd"
                             "c.toml")
           .controller;
     };
-    const skelarm::ControllerSpec id = controller("type = \"inverse_dynamics_pd\"\n");
+    const auto id = std::get<skelarm::InverseDynamicsPdSettings>(
+        controller("type = \"inverse_dynamics_pd\"\n").settings);
     CHECK(id.kp == std::vector<double>{100.0});
     CHECK(id.kd == std::vector<double>{20.0});
-    const skelarm::ControllerSpec pd = controller("type = \"joint_pd\"\nkp = [1, 2]\nkd = 3\n");
+    const auto pd = std::get<skelarm::JointPdSettings>(
+        controller("type = \"joint_pd\"\nkp = [1, 2]\nkd = 3\n").settings);
     CHECK(pd.kp == std::vector<double>{1.0, 2.0});
     CHECK(pd.kd == std::vector<double>{3.0});
     const skelarm::ControllerSpec mpc = controller("type = \"mpc\"\n");
-    skelarm::ControllerSpec expected;
-    expected.type = ControllerType::mpc;
+    const skelarm::ControllerSpec expected{.settings = skelarm::MpcSettings{}, .model_error = {}};
     CHECK(mpc == expected);
-    CHECK(mpc.horizon == 6);
-    CHECK(mpc.tau_max.empty());
-    CHECK(mpc.max_iter == 20);
+    CHECK(mpc.type() == ControllerType::mpc);
+    const auto& m = std::get<skelarm::MpcSettings>(mpc.settings);
+    CHECK(m.horizon == 6);
+    CHECK(m.tau_max.empty());
+    CHECK(m.max_iter == 20);
   }
   SECTION("curve parameters default per curve; the period defaults to the duration") {
     const auto curve = [](const std::string& name) {
       return parse_scenario(
                  with_task("type = \"periodic_curve\"\nduration = 3.5\ncurve = \"" + name + "\"\n"),
                  "c.toml")
-          .task.curve;
+          .task;
     };
     for (CurveType type : {CurveType::circle, CurveType::ellipse, CurveType::lemniscate,
                            CurveType::vertical_lemniscate, CurveType::rose}) {
       skelarm::CurveParams expected = skelarm::default_curve_params(type);
       expected.period = 3.5;
-      CHECK(curve(std::string(skelarm::to_string(type))) == expected);
+      CHECK(std::get<PeriodicCurveTask>(curve(std::string(skelarm::to_string(type))).settings)
+                .curve == expected);
     }
   }
   SECTION("multi-target: active defaults to 0; target tables and arrays mix") {
@@ -273,12 +293,12 @@ type = "joint_pd"
         with_task("type = \"multi_target_reaching\"\n"
                   "targets = [[1, 2], { pos = [3, 4], label = \"B\", color = \"teal\" }]\n"),
         "m.toml");
-    CHECK(m.task.active == 0);
-    REQUIRE(m.task.targets.size() == 2);
-    CHECK(m.task.targets[0].pos == Eigen::Vector2d(1, 2));
-    CHECK(m.task.targets[1].label == "B");
-    CHECK(m.task.targets[1].color == "teal");
-    CHECK_FALSE(m.task.target);
+    const auto& multi = task_of<skelarm::MultiTargetReachingTaskSpec>(m);
+    CHECK(multi.active == 0);
+    REQUIRE(multi.targets.size() == 2);
+    CHECK(multi.targets[0].pos == Eigen::Vector2d(1, 2));
+    CHECK(multi.targets[1].label == "B");
+    CHECK(multi.targets[1].color == "teal");
   }
   SECTION("an integer where a float is expected is fine") {
     const Scenario i = parse_scenario(kMinimal + "[simulator]\ndt = 1\n", "i.toml");
@@ -301,9 +321,11 @@ type = "joint_pd"
 )",
                                       "clamp.toml");
     CHECK(c.initial.q_deg == std::vector<double>{45.0});
-    const skelarm::BuiltRun run = skelarm::build_run(c);
-    REQUIRE(run.warnings.size() == 1);
-    CHECK(run.warnings[0] ==
+    std::vector<std::string> warnings;
+    const skelarm::RunSpec spec = skelarm::to_run_spec(c, &warnings);
+    CHECK(spec.initial.q[0] == skelarm::deg2rad(10.0));
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0] ==
           "initial.q[0] = 45 deg is outside the limits [-10, 10] deg; clamped to 10");
   }
 }
@@ -582,7 +604,8 @@ TEST_CASE("located errors: [controller] by type", "[io][scenario]") {
   });
 }
 
-TEST_CASE("[report.thresholds]: metric paths, kinds, close matches", "[io][scenario]") {
+TEST_CASE("[report.thresholds]: metric paths and bounds, located; only the syntax is checked",
+          "[io][scenario]") {
   const Scenario s = parse_scenario(kMinimal + R"([report.thresholds]
 "endpoint.final_error" = 0.002
 "endpoint.reached" = true
@@ -598,44 +621,32 @@ run = { diverged = false }
                                                {"limits.contacts", 0.0, std::nullopt},
                                                {"run.diverged", 0.0, false}};
   CHECK(s.report.thresholds == expected);
+  // Each threshold knows where its value was, for report::check_threshold_metrics.
+  const skelarm::io::SourceLocation first{.file = "t.toml",
+                                          .line = 19,
+                                          .column = 26,
+                                          .key_path = "report.thresholds.\"endpoint.final_error\""};
+  CHECK(s.report.thresholds[0].where == first);
+  const skelarm::io::SourceLocation last{
+      .file = "t.toml", .line = 23, .column = 20, .key_path = "report.thresholds.run.diverged"};
+  CHECK(s.report.thresholds[4].where == last);
+  CHECK_THROWS_WITH(s.report.thresholds[4].where.fail("a reason"),
+                    "t.toml:23:20: report.thresholds.run.diverged: a reason");
+
+  // Metric paths and kinds are the report's business: the loader keeps what is written.
+  const Scenario unknown = parse_scenario(
+      kMinimal + "[report.thresholds]\n\"endpoint.final_eror\" = 1\n\"endpoint.reached\" = 1\n",
+      "u.toml");
+  const std::vector<ThresholdSpec> as_written = {{"endpoint.final_eror", 1.0, std::nullopt},
+                                                 {"endpoint.reached", 1.0, std::nullopt}};
+  CHECK(unknown.report.thresholds == as_written);
 
   const std::string head = kMinimal + "[report.thresholds]\n";  // keys from line 19
   check_errors({
-      {head + "\"endpoint.final_eror\" = 1\n",
-       "bad.toml:19:25: report.thresholds.\"endpoint.final_eror\": unknown metric path "
-       "\"endpoint.final_eror\"; did you mean \"endpoint.final_error\"?"},
-      {head + "final_error = 1\n",
-       "bad.toml:19:15: report.thresholds.final_error: unknown metric path \"final_error\"; did "
-       "you mean \"endpoint.final_error\"?"},
-      {head + "torque.rmss = 1\n",
-       "bad.toml:19:15: report.thresholds.torque.rmss: unknown metric path \"torque.rmss\"; did "
-       "you mean \"torque.rms\"?"},
-      {head + "\"nonsense\" = 1\n",
-       "bad.toml:19:14: report.thresholds.nonsense: unknown metric path \"nonsense\"; expected "
-       "one of: joint_error.rms_norm, joint_error.max_norm, joint_error.mean_norm, "
-       "joint_error.final_norm, endpoint_error.rms_norm, endpoint_error.max_norm, "
-       "endpoint_error.mean_norm, endpoint_error.final_norm, endpoint.final_error, "
-       "endpoint.reached, endpoint.first_time_within_tolerance, endpoint.settle_time, "
-       "endpoint.overshoot, torque.peak_abs, torque.rms, torque.integral_squared, "
-       "torque.saturation_fraction, limits.contacts, limits.time_at_limit, ik.not_converged, "
-       "ik.max_residual, mpc.solve_time_mean, mpc.solve_time_p95, mpc.solve_time_max, "
-       "mpc.fallbacks, run.diverged"},
-      {head + "foo = { bar = 1 }\n",
-       "bad.toml:19:7: report.thresholds.foo: unknown metric path \"foo\"; expected one of: "
-       "joint_error.rms_norm, joint_error.max_norm, joint_error.mean_norm, "
-       "joint_error.final_norm, endpoint_error.rms_norm, endpoint_error.max_norm, "
-       "endpoint_error.mean_norm, endpoint_error.final_norm, endpoint.final_error, "
-       "endpoint.reached, endpoint.first_time_within_tolerance, endpoint.settle_time, "
-       "endpoint.overshoot, torque.peak_abs, torque.rms, torque.integral_squared, "
-       "torque.saturation_fraction, limits.contacts, limits.time_at_limit, ik.not_converged, "
-       "ik.max_residual, mpc.solve_time_mean, mpc.solve_time_p95, mpc.solve_time_max, "
-       "mpc.fallbacks, run.diverged"},
-      {head + "\"endpoint.reached\" = 1\n",
-       "bad.toml:19:22: report.thresholds.\"endpoint.reached\": expected true or false "
-       "(\"endpoint.reached\" is a boolean metric), got 1"},
-      {head + "\"endpoint.final_error\" = true\n",
+      {head + "\"endpoint.final_error\" = \"small\"\n",
        "bad.toml:19:26: report.thresholds.\"endpoint.final_error\": expected a number (the "
-       "largest allowed value of \"endpoint.final_error\"), got a boolean (true)"},
+       "largest allowed value of \"endpoint.final_error\") or true or false (for a boolean "
+       "metric), got a string \"small\""},
       {head + "endpoint.final_error = 0.1\n\"endpoint.final_error\" = 0.2\n",
        "bad.toml:20:26: report.thresholds.\"endpoint.final_error\": a second threshold for "
        "metric \"endpoint.final_error\"; give each metric one"},
@@ -689,16 +700,16 @@ TEST_CASE("files: load_scenario names the file, checks the recording", "[io][sce
   skelarm::test::write_text(dir.path() / "rec.sklog.npz", "");
   const Scenario s = load_scenario(dir.path() / "track.toml");
   CHECK(s.name == "track");
-  CHECK(s.task.file == "rec.sklog.npz");  // stored as written
+  CHECK(task_file(s) == "rec.sklog.npz");  // stored as written
   CHECK(skelarm::io::resolve_task_file(s, dir.path()) == dir.path() / "rec.sklog.npz");
   Scenario absolute = s;
-  absolute.task.file = "/data/rec.sklog.npz";
+  *recording_file(absolute.task) = "/data/rec.sklog.npz";
   CHECK(skelarm::io::resolve_task_file(absolute, dir.path()) == "/data/rec.sklog.npz");
   Scenario moved = s;
   skelarm::io::make_task_file_absolute(moved, dir.path());
-  CHECK(moved.task.file == (fs::absolute(dir.path()) / "rec.sklog.npz").string());
+  CHECK(task_file(moved) == (fs::absolute(dir.path()) / "rec.sklog.npz").string());
   skelarm::io::make_task_file_absolute(absolute, dir.path());
-  CHECK(absolute.task.file == "/data/rec.sklog.npz");
+  CHECK(task_file(absolute) == "/data/rec.sklog.npz");
   // Parsing text touches no file unless given a folder.
   const std::string text = skelarm::test::read_text(dir.path() / "track.toml");
   CHECK_NOTHROW(parse_scenario(text, "track.toml"));

@@ -53,10 +53,8 @@ TEST_CASE("override_section replaces one whole section, defaults included", "[io
                           "[controller]\ntype = \"mpc\"\nhorizon = 3\n"
                           "[controller.model_error]\nmass_scale = 1.5\n",
                           "mpc.toml");
-    skelarm::ControllerSpec expected;
-    expected.type = ControllerType::mpc;
-    expected.horizon = 3;
-    expected.mass_scale = 1.5;
+    const skelarm::ControllerSpec expected{.settings = skelarm::MpcSettings{.horizon = 3},
+                                           .model_error = {.mass_scale = 1.5}};
     CHECK(s.controller == expected);
     s.controller = b.controller;
     CHECK(s == b);  // nothing else changed
@@ -73,10 +71,9 @@ TEST_CASE("override_section replaces one whole section, defaults included", "[io
                           "[task]\ntype = \"periodic_curve\"\ncurve = \"circle\"\n"
                           "radius = 0.2\nduration = 3\n",
                           "curve.toml");
-    CHECK(s.task.type == TaskType::periodic_curve);
-    CHECK(s.task.curve.radius == 0.2);
-    CHECK(s.task.curve.period == 3.0);
-    CHECK_FALSE(s.task.target);
+    REQUIRE(s.task.type() == TaskType::periodic_curve);
+    CHECK(std::get<skelarm::PeriodicCurveTask>(s.task.settings).curve.radius == 0.2);
+    CHECK(std::get<skelarm::PeriodicCurveTask>(s.task.settings).curve.period == 3.0);
   }
   SECTION("disturbance replaces the list; simulator, render, report") {
     Scenario s = b;
@@ -104,12 +101,13 @@ TEST_CASE("override_section replaces one whole section, defaults included", "[io
     skelarm::test::write_text(dir.path() / "track.toml", text);
     Scenario s = b;
     skelarm::io::override_section(s, "task", dir.path() / "track.toml");
-    CHECK(s.task.file == (fs::absolute(dir.path()) / "data" / "rec.sklog.npz").string());
-    CHECK(skelarm::io::resolve_task_file(s, "/anywhere") == fs::path(s.task.file));
+    CHECK(skelarm::test::task_file(s) ==
+          (fs::absolute(dir.path()) / "data" / "rec.sklog.npz").string());
+    CHECK(skelarm::io::resolve_task_file(s, "/anywhere") == fs::path(skelarm::test::task_file(s)));
     // From text without a folder, the path is kept as written.
     Scenario t = b;
     override_section_text(t, "task", text, "track.toml");
-    CHECK(t.task.file == "data/rec.sklog.npz");
+    CHECK(skelarm::test::task_file(t) == "data/rec.sklog.npz");
   }
 }
 
@@ -174,9 +172,10 @@ TEST_CASE("apply_overrides: initial, task, controller, then pose", "[io][scenari
   const Scenario s = skelarm::io::apply_overrides(base(), o);
   CHECK(s.initial.q_deg == std::vector<double>{7.0, 8.0});
   CHECK(s.initial.dq_deg == std::vector<double>{3.0, 4.0});
-  CHECK(s.task.type == TaskType::joint_reaching);
-  CHECK(s.task.q_target_deg == std::vector<double>{90.0, 0.0});
-  CHECK(s.controller.type == ControllerType::joint_pd);
-  CHECK(s.controller.kp == std::vector<double>{300.0});
+  REQUIRE(s.task.type() == TaskType::joint_reaching);
+  CHECK(std::get<skelarm::JointReachingTaskSpec>(s.task.settings).q_target_deg ==
+        std::vector<double>{90.0, 0.0});
+  REQUIRE(s.controller.type() == ControllerType::joint_pd);
+  CHECK(std::get<skelarm::JointPdSettings>(s.controller.settings).kp == std::vector<double>{300.0});
   CHECK(skelarm::io::apply_overrides(base(), {}) == base());
 }

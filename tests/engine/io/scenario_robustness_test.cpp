@@ -133,5 +133,7 @@ TEST_CASE("inputs the fuzzer found", "[io][scenario][fuzz]") {
   const std::string big =
       skelarm::test::kTwoLinks + task + "a = 5555555555555555555\n" + controller;
   REQUIRE(parses_or_input_error(big));
-  CHECK(skelarm::io::parse_scenario(big, "big.toml").task.curve.a == 5555555555555555555.0);
+  const skelarm::Scenario parsed = skelarm::io::parse_scenario(big, "big.toml");
+  CHECK(std::get<skelarm::PeriodicCurveTask>(parsed.task.settings).curve.a ==
+        5555555555555555555.0);
 }

@@ -58,18 +58,17 @@ Scenario hand_built() {
                       link(0.8, 0.0, 0.0, {0.4, 0.0}, -180.0, 180.0)};
   s.initial.q_deg = {10.1, -20.2};
   s.initial.dq_deg = {1.5, 0.0};
-  s.task.type = TaskType::reaching;
-  s.task.duration = 1.75;
-  s.task.schedule = skelarm::Schedule::cubic;
-  s.task.target = TargetSpec{{0.55, 1.21}, "goal \"A\"\n\t\\ \xc3\xbc \x7f", "#ff00ff", 0.015};
-  s.task.ik_method = skelarm::IkMethod::sr_inverse;
-  s.task.reference_dt = 0.01;
+  s.task = {
+      .duration = 1.75,
+      .settings = skelarm::ReachingTaskSpec{
+          .target = TargetSpec{{0.55, 1.21}, "goal \"A\"\n\t\\ \xc3\xbc \x7f", "#ff00ff", 0.015},
+          .schedule = skelarm::Schedule::cubic,
+          .to_joints = {.method = skelarm::IkConversion{skelarm::IkMethod::sr_inverse},
+                        .reference_dt = 0.01}}};
   s.simulator = {0.001, false, {0.0, -9.81}};
-  s.controller.type = ControllerType::inverse_dynamics_pd;
-  s.controller.kp = {150.0, 120.0};
-  s.controller.kd = {25.0};
-  s.controller.mass_scale = 1.1;
-  s.controller.inertia_scale = 0.9;
+  s.controller = {
+      .settings = skelarm::InverseDynamicsPdSettings{.kp = {150.0, 120.0}, .kd = {25.0}},
+      .model_error = {.mass_scale = 1.1, .inertia_scale = 0.9}};
   s.disturbances = {{0.5, 0.7, {1.0, -2.0}}, {0.6, 0.6, {0.0, 3.25}}};
   s.render = {800, 600, 24.5, false, true, false, 0};
   s.report.thresholds = {{"endpoint.final_error", 0.002, std::nullopt},
@@ -79,11 +78,27 @@ Scenario hand_built() {
   return s;
 }
 
-/// `s` with its task replaced by a default task of `type`.
-Scenario with_task_type(Scenario s, TaskType type) {
-  s.task = skelarm::TaskSpec{};
-  s.task.type = type;
+/// `s` with its task replaced by `settings` (and the default duration).
+Scenario with_task_settings(Scenario s, skelarm::TaskFileSettings settings) {
+  s.task = skelarm::TaskSpec{.settings = std::move(settings)};
   return s;
+}
+
+/// The reaching task of hand_built().
+skelarm::ReachingTaskSpec& reaching(Scenario& s) {
+  return std::get<skelarm::ReachingTaskSpec>(s.task.settings);
+}
+
+/// The gains of a PD-type controller.
+std::vector<double>& kp_of(Scenario& s) {
+  return std::visit(
+      [](auto& c) -> std::vector<double>& {
+        if constexpr (requires { c.kp; })
+          return c.kp;
+        else
+          throw std::logic_error("not a PD-type controller");
+      },
+      s.controller.settings);
 }
 
 double random_finite(std::mt19937_64& rng) {
@@ -193,111 +208,110 @@ TEST_CASE("round trip: hand-built scenarios covering every field", "[io][scenari
   }
   SECTION("reaching with a position-only target and no thresholds or disturbances") {
     Scenario s = base;
-    s.task.target = TargetSpec{{-0.3, 0.2}, "", "purple", std::nullopt};
+    reaching(s).target = TargetSpec{{-0.3, 0.2}, "", "purple", std::nullopt};
     s.disturbances.clear();
     s.report.thresholds.clear();
     check_round_trip(s);
   }
   SECTION("multi-target reaching") {
-    Scenario s = with_task_type(base, TaskType::multi_target_reaching);
-    s.task.targets = {TargetSpec{{1.2, 0.4}, "A", "purple", 0.03},
-                      TargetSpec{{0.3, 1.2}, "B", "teal", std::nullopt},
-                      TargetSpec{{-0.4, 0.9}, "", "orange", 1e-3}};
-    s.task.active = 2;
-    s.task.schedule = skelarm::Schedule::linear;
+    const Scenario s =
+        with_task_settings(base, skelarm::MultiTargetReachingTaskSpec{
+                                     .targets = {TargetSpec{{1.2, 0.4}, "A", "purple", 0.03},
+                                                 TargetSpec{{0.3, 1.2}, "B", "teal", std::nullopt},
+                                                 TargetSpec{{-0.4, 0.9}, "", "orange", 1e-3}},
+                                     .active = 2,
+                                     .schedule = skelarm::Schedule::linear});
     check_round_trip(s);
   }
   SECTION("every periodic curve, with IK and with resolved-rate conversion") {
     for (CurveType type : {CurveType::circle, CurveType::ellipse, CurveType::lemniscate,
                            CurveType::vertical_lemniscate, CurveType::rose}) {
       INFO(skelarm::to_string(type));
-      Scenario s = with_task_type(base, TaskType::periodic_curve);
+      Scenario s = with_task_settings(base, skelarm::PeriodicCurveTask{});
       s.task.duration = 6.0;
-      s.task.curve = skelarm::default_curve_params(type);
-      s.task.curve.center = {0.9, -0.1};
-      s.task.curve.period = 3.0;
+      skelarm::PeriodicCurveTask& task = std::get<skelarm::PeriodicCurveTask>(s.task.settings);
+      skelarm::CurveParams& curve = task.curve;
+      curve = skelarm::default_curve_params(type);
+      curve.center = {0.9, -0.1};
+      curve.period = 3.0;
       switch (type) {
         case CurveType::circle:
-          s.task.curve.radius = 0.15;
-          s.task.curve.phase = 0.5;
+          curve.radius = 0.15;
+          curve.phase = 0.5;
           break;
         case CurveType::ellipse:
-          s.task.curve.a = 0.4;
-          s.task.curve.b = 0.25;
-          s.task.curve.phase = -1.25;
+          curve.a = 0.4;
+          curve.b = 0.25;
+          curve.phase = -1.25;
           break;
         case CurveType::lemniscate:
-          s.task.curve.a = 0.3;
+          curve.a = 0.3;
           break;
         case CurveType::vertical_lemniscate:
-          s.task.curve.a = 0.2;
-          s.task.curve.b = 0.35;
+          curve.a = 0.2;
+          curve.b = 0.35;
           break;
         case CurveType::rose:
-          s.task.curve.a = 0.2;
-          s.task.curve.k = 5.0;
+          curve.a = 0.2;
+          curve.k = 5.0;
           break;
       }
-      s.task.ik_method = skelarm::IkMethod::pseudoinverse;
+      task.to_joints.method = skelarm::IkConversion{skelarm::IkMethod::pseudoinverse};
       check_round_trip(s);
-      s.task.conversion = skelarm::Conversion::resolved_rate;
-      s.task.ik_method = skelarm::IkMethod::lm_sugihara;  // not read with resolved_rate
-      s.task.damping = 2e-3;
-      s.task.k_task = 10.0;
-      s.task.reference_dt = 0.002;
+      task.to_joints.method = skelarm::ResolvedRateConversion{.damping = 2e-3, .k_task = 10.0};
+      task.to_joints.reference_dt = 0.002;
       check_round_trip(s);
     }
   }
   SECTION("trajectory tracking and joint trajectory tracking") {
-    Scenario s = with_task_type(base, TaskType::trajectory_tracking);
-    s.task.file = "data/rec \"1\".sklog.npz";
-    s.task.interpolator = skelarm::Interpolator::linear;
-    s.task.ik_method = skelarm::IkMethod::nr;
+    Scenario s = with_task_settings(
+        base, skelarm::TrajectoryTrackingTaskSpec{
+                  .file = "data/rec \"1\".sklog.npz",
+                  .interpolator = skelarm::Interpolator::linear,
+                  .to_joints = {.method = skelarm::IkConversion{skelarm::IkMethod::nr}}});
     check_round_trip(s);
-    s = with_task_type(base, TaskType::joint_trajectory_tracking);
-    s.task.file = "/abs/path/rec.sklog.npz";
+    s = with_task_settings(
+        base, skelarm::JointTrajectoryTrackingTaskSpec{.file = "/abs/path/rec.sklog.npz"});
     s.task.duration = 3.0;
     check_round_trip(s);
   }
   SECTION("joint reaching") {
-    Scenario s = with_task_type(base, TaskType::joint_reaching);
-    s.task.q_target_deg = {100.0, -45.5};
-    s.task.schedule = skelarm::Schedule::quintic;
+    const Scenario s = with_task_settings(
+        base, skelarm::JointReachingTaskSpec{.q_target_deg = {100.0, -45.5},
+                                             .schedule = skelarm::Schedule::quintic});
     check_round_trip(s);
   }
   SECTION("every controller type") {
     Scenario s = base;
-    s.controller = skelarm::ControllerSpec{};
-    s.controller.type = ControllerType::mpc;
-    s.controller.horizon = 9;
-    s.controller.q_weight = {10.0, 20.0};
-    s.controller.dq_weight = {0.5};
-    s.controller.tau_weight = 2e-3;
-    s.controller.terminal_weight = {40.0, 60.0};
-    s.controller.tau_max = {30.0, 12.5};
-    s.controller.limit_weight = 1e4;
-    s.controller.max_iter = 7;
-    s.controller.hard_limits = true;
-    s.controller.endpoint_weight = 3.0;
-    s.controller.mass_scale = 0.8;
+    s.controller = {.settings = skelarm::MpcSettings{.horizon = 9,
+                                                     .q_weight = {10.0, 20.0},
+                                                     .dq_weight = {0.5},
+                                                     .tau_weight = 2e-3,
+                                                     .terminal_weight = {40.0, 60.0},
+                                                     .tau_max = {30.0, 12.5},
+                                                     .limit_weight = 1e4,
+                                                     .max_iter = 7,
+                                                     .hard_limits = true,
+                                                     .endpoint_weight = 3.0},
+                    .model_error = {.mass_scale = 0.8}};
     check_round_trip(s);
-    s.controller.tau_max = {15.0};
+    auto& mpc = std::get<skelarm::MpcSettings>(s.controller.settings);
+    mpc.tau_max = {15.0};
     check_round_trip(s);
-    s.controller.tau_max.clear();
+    mpc.tau_max.clear();
     check_round_trip(s);
-    for (ControllerType type : {ControllerType::computed_torque, ControllerType::joint_pd}) {
-      s.controller = skelarm::ControllerSpec{};
-      s.controller.type = type;
-      s.controller.kp = {7.0};
-      s.controller.kd = {0.0, 2.0};
-      check_round_trip(s);
-    }
+    s.controller = {.settings = skelarm::ComputedTorqueSettings{.kp = {7.0}, .kd = {0.0, 2.0}},
+                    .model_error = {}};
+    check_round_trip(s);
+    s.controller = {.settings = skelarm::JointPdSettings{.kp = {7.0}, .kd = {0.0, 2.0}},
+                    .model_error = {}};
+    check_round_trip(s);
   }
   SECTION("one link and four links") {
     Scenario one = base;
     one.skeleton.links.resize(1);
     one.initial = {{-5.0}, {2.0}};
-    one.controller.kp = {10.0};
+    kp_of(one) = {10.0};
     check_round_trip(one);
     Scenario four = base;
     four.skeleton.links = {link(0.1, 0.5, 0.005, {0.05, 0.0}, -20.0, 30.0),
@@ -305,7 +319,7 @@ TEST_CASE("round trip: hand-built scenarios covering every field", "[io][scenari
                            link(0.25, 1.0, 0.007, {0.1, 0.0}, 0.0, 150.0),
                            link(0.15, 0.5, 0.003, {0.05, 0.0}, -20.0, 90.0, -3.0)};
     four.initial = {{15.0, 15.0, 15.0, 15.0}, {0.0, 0.0, 0.0, 0.0}};
-    four.controller.kp = {1.0, 2.0, 3.0, 4.0};
+    kp_of(four) = {1.0, 2.0, 3.0, 4.0};
     check_round_trip(four);
   }
   SECTION("an unresolved initial state is saved resolved") {
@@ -329,15 +343,17 @@ TEST_CASE("round trip: doubles come back bit for bit", "[io][scenario]") {
              {random_finite(rng), random_finite(rng)}, lo, hi, random_finite(rng));
     s.initial = {{random_finite(rng), random_finite(rng)}, {random_finite(rng), -0.0}};
     s.task.duration = random_positive(rng);
-    s.task.target->pos = {random_finite(rng), random_finite(rng)};
-    s.task.target->tolerance = random_positive(rng);
+    reaching(s).target->pos = {random_finite(rng), random_finite(rng)};
+    reaching(s).target->tolerance = random_positive(rng);
     // The loader requires at least one reference interval: reference_dt <= 2·duration.
-    s.task.reference_dt = s.task.duration * std::ldexp(1.0, -static_cast<int>(rng() % 40));
+    reaching(s).to_joints.reference_dt =
+        s.task.duration * std::ldexp(1.0, -static_cast<int>(rng() % 40));
     s.simulator.dt = random_positive(rng);
     s.simulator.gravity = {random_finite(rng), random_finite(rng)};
-    s.controller.kp = {random_positive(rng), 0.0};
-    s.controller.kd = {random_positive(rng)};
-    s.controller.mass_scale = random_positive(rng);
+    auto& gains = std::get<skelarm::InverseDynamicsPdSettings>(s.controller.settings);
+    gains.kp = {random_positive(rng), 0.0};
+    gains.kd = {random_positive(rng)};
+    s.controller.model_error.mass_scale = random_positive(rng);
     double start = random_finite(rng), stop = random_finite(rng);
     if (start > stop) std::swap(start, stop);
     s.disturbances = {{start, stop, {random_finite(rng), random_finite(rng)}}};
@@ -361,7 +377,7 @@ TEST_CASE("save_scenario to a file is atomic and names the file on failure", "[i
   CHECK(skelarm::test::read_text(file) == save_scenario(s));
   CHECK(skelarm::io::load_scenario(file) == s);
 
-  s.controller.kp = {1.0};  // overwrite the existing file
+  kp_of(s) = {1.0};  // overwrite the existing file
   skelarm::io::save_scenario(s, file);
   CHECK(skelarm::io::load_scenario(file) == s);
   int entries = 0;
@@ -381,7 +397,7 @@ TEST_CASE("save_scenario to a file is atomic and names the file on failure", "[i
   }
 
   Scenario bad = s;
-  bad.task.target->label = "\xff";
+  reaching(bad).target->label = "\xff";
   CHECK_THROWS_WITH(save_scenario(bad),
                     "save_scenario: task.target.label is not valid UTF-8, which TOML cannot hold");
 }

@@ -15,8 +15,7 @@ Scenario reach_scenario() {
   s.name = "reach";
   s.skeleton.links = {LinkSpec{1.0, 1.0, 0.1, {0.5, 0.0}}, LinkSpec{0.8, 0.8, 0.05, {0.4, 0.0}}};
   s.initial.q_deg = {34.4, 57.3};
-  s.task.type = TaskType::reaching;
-  s.task.target = TargetSpec{{0.55, 1.21}, "", "purple", 0.02};
+  s.task.settings = ReachingTaskSpec{.target = TargetSpec{{0.55, 1.21}, "", "purple", 0.02}};
   return s;
 }
 
@@ -40,27 +39,26 @@ TEST_CASE("every task type and controller builds and runs", "[scenario]") {
       Scenario s = reach_scenario();
       s.task.duration = 0.5;
       s.simulator.dt = 0.01;
-      s.controller.type = c;
-      const auto [kp, kd] = default_gains(c);
-      s.controller.kp = {kp};
-      s.controller.kd = {kd};
+      // The type's default settings (the gains each type defaults to).
+      const ControllerSettings by_type[] = {ComputedTorqueSettings{}, InverseDynamicsPdSettings{},
+                                            JointPdSettings{}, MpcSettings{}};
+      s.controller.settings = by_type[static_cast<int>(c)];
+      REQUIRE(s.controller.type() == c);
       if (task == 1) {
-        s.task.type = TaskType::periodic_curve;
-        s.task.curve = default_curve_params(CurveType::circle);
-        s.task.curve.center = {0.8, 0.8};
-        s.task.curve.radius = 0.3;
-        s.task.curve.period = 0.5;
+        CurveParams curve = default_curve_params(CurveType::circle);
+        curve.center = {0.8, 0.8};
+        curve.radius = 0.3;
+        curve.period = 0.5;
+        s.task.settings = PeriodicCurveTask{.curve = curve};
       } else if (task == 2) {
-        s.task.type = TaskType::joint_reaching;
-        s.task.q_target_deg = {10.0, 80.0};
+        s.task.settings = JointReachingTaskSpec{.q_target_deg = {10.0, 80.0}};
       } else if (task == 3) {
-        s.task.type = TaskType::multi_target_reaching;
-        s.task.targets = {TargetSpec{{1.2, 0.4}}, TargetSpec{{0.3, 1.2}}};
-        s.task.active = 1;
-        s.task.conversion = Conversion::resolved_rate;
-        s.task.k_task = 10.0;
+        s.task.settings = MultiTargetReachingTaskSpec{
+            .targets = {TargetSpec{{1.2, 0.4}}, TargetSpec{{0.3, 1.2}}},
+            .active = 1,
+            .to_joints = {.method = ResolvedRateConversion{.k_task = 10.0}}};
       }
-      INFO("controller " << to_string(c) << ", task " << to_string(s.task.type));
+      INFO("controller " << to_string(c) << ", task " << to_string(s.task.type()));
       const ControlledRun run = run_scenario(s);
       CHECK(run.status == RunStatus::ok);
       CHECK(run.log.frames() == 51);
@@ -76,26 +74,25 @@ TEST_CASE("a start outside the limits is clamped with a warning", "[scenario]") 
   const RobotState st = build_initial_state(s, arm, &warnings);
   CHECK(st.q[1] == deg2rad(45.0));
   REQUIRE(warnings.size() == 1);
-  CHECK(warnings[0] == "initial.q[1] = 57.3 deg is outside the limits [-180, 45] deg; clamped to 45");
+  CHECK(warnings[0] ==
+        "initial.q[1] = 57.3 deg is outside the limits [-180, 45] deg; clamped to 45");
 }
 
 TEST_CASE("scenario building errors name the problem", "[scenario][errors]") {
-  CHECK_THROWS_WITH(parse_controller_type("virtual_spring_damper"),
-                    Catch::Contains("endpoint (reaching) controller") &&
-                        Catch::Contains("not supported yet"));
+  CHECK_THROWS_WITH(
+      parse_controller_type("virtual_spring_damper"),
+      Catch::Contains("endpoint (reaching) controller") && Catch::Contains("not supported yet"));
   CHECK_THROWS_WITH(parse_controller_type("pid"),
                     "unknown controller type 'pid' (expected one of computed_torque, "
                     "inverse_dynamics_pd, joint_pd, mpc)");
   CHECK_THROWS_WITH(parse_task_type("reach"), Catch::StartsWith("unknown task type 'reach'"));
   Scenario s = reach_scenario();
-  s.task.type = TaskType::multi_target_reaching;
-  s.task.targets = {TargetSpec{{1.2, 0.4}}};
-  s.task.active = 3;
+  s.task.settings = MultiTargetReachingTaskSpec{.targets = {TargetSpec{{1.2, 0.4}}}, .active = 3};
   CHECK_THROWS_WITH(build_run(s), "task.active = 3 is not an index of task.targets (1 targets)");
   s = reach_scenario();
-  s.controller.kp = {1, 2, 3};
+  s.controller.settings = ComputedTorqueSettings{.kp = {1, 2, 3}};
   CHECK_THROWS_WITH(build_run(s), "kp has 3 values but the arm has 2 joints");
   s = reach_scenario();
-  s.task.type = TaskType::trajectory_tracking;
+  s.task.settings = TrajectoryTrackingTaskSpec{};
   CHECK_THROWS_WITH(build_run(s), "task.file: no recording was loaded");
 }

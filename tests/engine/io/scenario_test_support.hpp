@@ -14,6 +14,31 @@
 
 namespace skelarm::test {
 
+/// The task settings of `s` as alternative T (std::bad_variant_access when it is another).
+template <class T>
+T& task_of(Scenario& s) {
+  return std::get<T>(s.task.settings);
+}
+template <class T>
+const T& task_of(const Scenario& s) {
+  return std::get<T>(s.task.settings);
+}
+/// The controller settings of `s` as alternative T.
+template <class T>
+T& controller_of(Scenario& s) {
+  return std::get<T>(s.controller.settings);
+}
+template <class T>
+const T& controller_of(const Scenario& s) {
+  return std::get<T>(s.controller.settings);
+}
+/// task.file of a recorded task (the test fails on another task).
+inline const std::string& task_file(const Scenario& s) {
+  const std::string* file = recording_file(s.task);
+  REQUIRE(file != nullptr);
+  return *file;
+}
+
 /// The full what() of the InputError that parsing `text` as "bad.toml" throws.
 inline std::string scenario_error(const std::string& text) {
   try {

@@ -1,0 +1,184 @@
+#include "engine/sim/build_run.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "engine/control/controllers.hpp"
+#include "engine/control/mpc.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/plan/fk_reference.hpp"
+#include "engine/plan/spline.hpp"
+#include "engine/plan/trajectory.hpp"
+
+namespace skelarm {
+namespace {
+
+/// The `name` channel of a recording, checked to have `width` columns.
+Eigen::MatrixXd channel_matrix(const StateLog& log, const std::string& name, int width) {
+  const int c = log.find(name);
+  if (c < 0) throw std::invalid_argument("the recording has no '" + name + "' channel");
+  if (std::max(log.info(c).width, 1) != width)
+    throw std::invalid_argument("the recording's '" + name + "' channel has " +
+                                std::to_string(std::max(log.info(c).width, 1)) +
+                                " columns, expected " + std::to_string(width));
+  return log.data(c);
+}
+
+const StateLog& required(const StateLog* recording) {
+  if (!recording) throw std::invalid_argument("task.file: no recording was loaded");
+  return *recording;
+}
+
+/// The references of a task: the task-space one (null for joint-space tasks), and the joint
+/// one when the task gives it directly (else it is converted from the task-space one).
+struct References {
+  std::shared_ptr<const TaskReference> task;
+  std::shared_ptr<const JointReference> joints;
+  const TaskToJoints* to_joints{nullptr};
+};
+
+struct ReferenceBuilder {
+  const ArmModel& arm;
+  const RobotState& start;
+  double duration;
+  const StateLog* recording;
+
+  std::shared_ptr<const TaskReference> reach(const Eigen::Vector2d& target, Schedule s) const {
+    return std::make_shared<PointToPointTaskReference>(endpoint_position(arm, start.q), target,
+                                                       duration, s);
+  }
+  References operator()(const ReachingTask& t) const {
+    return {reach(t.target, t.schedule), nullptr, &t.to_joints};
+  }
+  References operator()(const MultiTargetReachingTask& t) const {
+    if (t.active < 0 || t.active >= static_cast<int>(t.targets.size()))
+      throw std::invalid_argument("task.active = " + std::to_string(t.active) +
+                                  " is not an index of task.targets (" +
+                                  std::to_string(t.targets.size()) + " targets)");
+    return {reach(t.targets[static_cast<std::size_t>(t.active)], t.schedule), nullptr,
+            &t.to_joints};
+  }
+  References operator()(const PeriodicCurveTask& t) const {
+    return {std::make_shared<PeriodicCurve>(t.curve), nullptr, &t.to_joints};
+  }
+  References operator()(const TrajectoryTrackingTask& t) const {
+    const StateLog& log = required(recording);
+    const Eigen::MatrixXd tip = channel_matrix(log, "tip", 2);
+    if (t.interpolator == Interpolator::cubic_spline)
+      return {std::make_shared<SplineTaskReference>(log.time(), tip), nullptr, &t.to_joints};
+    return {std::make_shared<SampledTaskReference>(
+                SampledTaskReference::from_positions(log.time(), tip)),
+            nullptr, &t.to_joints};
+  }
+  References operator()(const JointTrajectoryTrackingTask& t) const {
+    const StateLog& log = required(recording);
+    const Eigen::MatrixXd q = channel_matrix(log, "q", arm.dof());
+    if (t.interpolator == Interpolator::cubic_spline)
+      return {nullptr, std::make_shared<SplineJointReference>(log.time(), q)};
+    return {nullptr, std::make_shared<SampledJointReference>(
+                         SampledJointReference::from_positions(log.time(), q))};
+  }
+  References operator()(const JointReachingTask& t) const {
+    check_size("task.q_target", t.q_target.size(), arm.dof());
+    return {nullptr, std::make_shared<PointToPointJointReference>(start.q, t.q_target, duration,
+                                                                  t.schedule)};
+  }
+};
+
+/// q_r(t) of a task-space reference, by IK (recording its health) or resolved rate.
+std::shared_ptr<const JointReference> convert(const ArmModel& arm, const TaskReference& task,
+                                              const RobotState& start, double duration,
+                                              const TaskToJoints& to, IkReferenceHealth& health) {
+  if (const auto* rr = std::get_if<ResolvedRateConversion>(&to.method))
+    return std::make_shared<SampledJointReference>(resolved_rate_joint_reference(
+        arm, task, start.q, duration, to.reference_dt, rr->damping, rr->k_task));
+  IkOptions ik;
+  ik.method = std::get<IkConversion>(to.method).ik_method;
+  IkJointReference r = ik_joint_reference(arm, task, start.q, duration, to.reference_dt, ik);
+  health = r.health;
+  return std::make_shared<SampledJointReference>(std::move(r.reference));
+}
+
+/// Builds the controller of one ControllerSettings alternative. `task` is the run's task
+/// reference; MPC's endpoint term sets it for joint-space tasks.
+struct ControllerBuilder {
+  const ArmModel& plant;
+  const ArmModel& model;  // the controller's own model (model error applied)
+  const std::shared_ptr<const JointReference>& joints;
+  std::shared_ptr<const TaskReference>& task;
+  double dt;
+
+  Eigen::VectorXd gain(const char* name, const std::vector<double>& v) const {
+    return expand_gain(name, v, plant.dof());
+  }
+  std::unique_ptr<Controller> operator()(const ComputedTorqueSettings& c) const {
+    return std::make_unique<ComputedTorque>(model, joints, gain("kp", c.kp), gain("kd", c.kd));
+  }
+  std::unique_ptr<Controller> operator()(const InverseDynamicsPdSettings& c) const {
+    return std::make_unique<InverseDynamicsFeedforwardPD>(model, joints, gain("kp", c.kp),
+                                                          gain("kd", c.kd));
+  }
+  std::unique_ptr<Controller> operator()(const JointPdSettings& c) const {
+    return std::make_unique<JointPD>(joints, gain("kp", c.kp), gain("kd", c.kd));
+  }
+  std::unique_ptr<Controller> operator()(const MpcSettings& c) const {
+    MpcOptions m;
+    m.horizon = c.horizon;
+    m.dt = dt;
+    m.q_weight = gain("q_weight", c.q_weight);
+    m.dq_weight = gain("dq_weight", c.dq_weight);
+    m.terminal_weight = gain("terminal_weight", c.terminal_weight);
+    m.tau_weight = c.tau_weight;
+    if (!c.tau_max.empty()) m.tau_max = gain("tau_max", c.tau_max);
+    m.limit_weight = c.limit_weight;
+    m.max_iter = c.max_iter;
+    m.hard_limits = c.hard_limits;
+    m.endpoint_weight = c.endpoint_weight;
+    // Joint-space tasks: the endpoint reference is the forward kinematics of q_r.
+    if (m.endpoint_weight > 0 && !task)
+      task = std::make_shared<ForwardKinematicsTaskReference>(plant, joints);
+    return std::make_unique<JointSpaceMPC>(model, joints, m, task);
+  }
+};
+
+}  // namespace
+
+BuiltRun build_run(const RunSpec& spec, const StateLog* recording) {
+  const int n = spec.arm.dof();
+  check_size("initial.q", spec.initial.q.size(), n);
+  check_size("initial.dq", spec.initial.dq.size(), n);
+  const double duration = spec.task.duration;
+  References refs =
+      std::visit(ReferenceBuilder{spec.arm, spec.initial, duration, recording}, spec.task.settings);
+  IkReferenceHealth health;
+  if (refs.task)
+    refs.joints = convert(spec.arm, *refs.task, spec.initial, duration, *refs.to_joints, health);
+
+  // The controller's model may differ from the plant (model-error studies).
+  const ModelError& e = spec.controller.model_error;
+  const ArmModel model = spec.arm.scaled(e.mass_scale, e.inertia_scale);
+  std::unique_ptr<Controller> controller =
+      std::visit(ControllerBuilder{spec.arm, model, refs.joints, refs.task, spec.simulation.dt},
+                 spec.controller.settings);
+
+  ControlledOptions options;
+  options.duration = duration;
+  options.dt = spec.simulation.dt;
+  options.enforce_limits = spec.simulation.enforce_limits;
+  options.disturbances = spec.disturbances;
+  return BuiltRun{.plant = spec.arm,
+                  .initial = spec.initial,
+                  .task = std::move(refs.task),
+                  .joint_reference = std::move(refs.joints),
+                  .ik_health = health,
+                  .controller = std::move(controller),
+                  .options = std::move(options)};
+}
+
+ControlledRun simulate_run(const RunSpec& spec, const StateLog* recording) {
+  BuiltRun b = build_run(spec, recording);
+  return simulate_controlled(b.plant, b.initial, *b.controller, b.options);
+}
+
+}  // namespace skelarm
