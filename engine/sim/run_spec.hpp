@@ -6,7 +6,8 @@
 /// `type()` is the variant's index. The scenario file model (engine/io) converts to this once.
 ///
 /// Adding a task or controller type: one struct here (appended to the variant and the enum),
-/// its keys in the loader (engine/io/scenario_keys.cpp) and its case in build_run.
+/// its keys and reader in the loader (FileKeys in engine/io/detail/section_reader.hpp) and its
+/// builder in build_run.cpp.
 
 #include <Eigen/Core>
 #include <string_view>

@@ -1,0 +1,234 @@
+// [task] of a scenario file: the per-type readers, each type's keys, and the hints for keys
+// of other types, curves or conversions.
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "engine/base/text.hpp"
+#include "engine/io/detail/section_reader.hpp"
+
+namespace skelarm::io::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kTargetShape =
+    "[x, y] or a table { pos = [x, y], label, color, tolerance }";
+
+TargetSpec read_target(const ValueReader& v) {
+  TargetSpec target;
+  if (v.kind() == ValueKind::array) {
+    target.pos = v.vec2();
+    return target;
+  }
+  if (v.kind() != ValueKind::table) v.fail_expected(std::string(kTargetShape));
+  TableReader t = v.table();
+  target.pos = t.vec2("pos");
+  target.label = t.string_or("label", "");
+  target.color = t.string_or("color", "purple");
+  target.tolerance = t.optional_number("tolerance", Rule::positive());
+  t.finish();
+  return target;
+}
+
+struct CurveKeyUse {
+  std::string_view key;
+  std::vector<CurveType> curves;
+};
+
+using CT = CurveType;
+
+const std::vector<CurveKeyUse>& curve_key_uses() {
+  static const std::vector<CurveKeyUse> uses = {
+      {"radius", {CT::circle}},
+      {"a", {CT::ellipse, CT::lemniscate, CT::vertical_lemniscate, CT::rose}},
+      {"b", {CT::ellipse, CT::vertical_lemniscate}},
+      {"phase", {CT::circle, CT::ellipse}},
+      {"k", {CT::rose}},
+  };
+  return uses;
+}
+
+bool curve_uses(CurveType type, std::string_view key) {
+  for (const CurveKeyUse& u : curve_key_uses())
+    if (u.key == key) return std::find(u.curves.begin(), u.curves.end(), type) != u.curves.end();
+  return true;  // center, period
+}
+
+CurveParams read_curve(TableReader& t, double duration) {
+  const CurveType type = curve_types().required(t, "curve");
+  CurveParams p = default_curve_params(type);
+  if (auto c = t.optional_vec2("center")) p.center = *c;
+  if (curve_uses(type, "radius")) p.radius = t.number_or("radius", p.radius, Rule::positive());
+  if (curve_uses(type, "a")) p.a = t.number_or("a", p.a, Rule::positive());
+  if (curve_uses(type, "b")) p.b = t.number_or("b", p.b, Rule::positive());
+  if (curve_uses(type, "phase")) p.phase = t.number_or("phase", p.phase);
+  if (curve_uses(type, "k")) {
+    if (std::optional<ValueReader> v = t.optional_value("k")) {
+      const char* expected = "a positive integer";
+      if (v->kind() != ValueKind::number) v->fail_expected(expected);
+      const double k = v->number();
+      if (!(k >= 1) || std::floor(k) != k) v->fail_expected(expected);
+      p.k = k;
+    }
+  }
+  p.period = t.number_or("period", duration, Rule::positive());
+  try {
+    (void)PeriodicCurve(p);
+  } catch (const std::invalid_argument& e) {
+    t.fail(std::string("curve: ") + e.what());
+  }
+  return p;
+}
+
+}  // namespace
+
+fs::path resolve_file(const fs::path& base_dir, const std::string& file) {
+  const fs::path p(file);
+  return p.is_absolute() ? p : base_dir / p;
+}
+
+namespace {
+
+std::string read_task_file(TableReader& t, const fs::path& base_dir) {
+  const ValueReader v = t.value("file", "a string (the recording, a .sklog.npz)");
+  const std::string file = v.string();
+  if (file.empty()) v.fail_expected("the path of a recording (a .sklog.npz)");
+  if (!base_dir.empty()) {
+    const fs::path p = resolve_file(base_dir, file);
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+      v.fail("expected an existing recording file, got " + in_quotes(file) + " (" + p.string() +
+             (fs::exists(p, ec) ? " is not a regular file)" : " does not exist)"));
+  }
+  return file;
+}
+
+/// What the per-type task readers need besides the table.
+struct TaskContext {
+  std::size_t dof;
+  double duration;
+  const fs::path& base_dir;
+};
+
+void read_settings(TableReader& t, const TaskContext&, ReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  task.target = read_target(
+      t.value("target", std::string(kTargetShape) + " (a reaching task needs a target)"));
+}
+
+void read_settings(TableReader& t, const TaskContext&, MultiTargetReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  const std::string expected =
+      "a non-empty array of targets (each " + std::string(kTargetShape) + ")";
+  const ValueReader v = t.value("targets", expected);
+  if (v.kind() != ValueKind::array) v.fail_expected(expected);
+  for (const ValueReader& e : v.elements())
+    task.targets.push_back(read_target(e));
+  if (task.targets.empty()) v.fail_expected(expected);
+  if (std::optional<ValueReader> a = t.optional_value("active")) {
+    const Rule index = Rule::between(0.0, static_cast<double>(task.targets.size() - 1));
+    const std::string expected_index = index.describe(true) + " (an index into the " +
+                                       std::to_string(task.targets.size()) + " targets)";
+    try {
+      task.active = static_cast<int>(a->integer(index));
+    } catch (const InputError&) {
+      a->fail_expected(expected_index);
+    }
+  }
+}
+
+void read_settings(TableReader& t, const TaskContext& c, PeriodicCurveTask& task) {
+  task.curve = read_curve(t, c.duration);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, TrajectoryTrackingTaskSpec& task) {
+  task.file = read_task_file(t, c.base_dir);
+  task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, JointTrajectoryTrackingTaskSpec& task) {
+  task.file = read_task_file(t, c.base_dir);
+  task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, JointReachingTaskSpec& task) {
+  task.schedule = schedules().optional(t, "schedule", task.schedule);
+  task.q_target_deg = t.numbers("q_target", c.dof, Rule::any(), kPerJoint);
+}
+
+/// conversion, ik_method / damping and k_task, reference_dt; a key of the other conversion
+/// gets a hint.
+TaskToJoints read_to_joints(TableReader& t, double duration, std::vector<KeyHint>& hints) {
+  TaskToJoints to;
+  const Conversion conversion = conversions().optional(t, "conversion", to.conversion());
+  const bool ik = conversion == Conversion::ik;
+  if (ik)
+    to.method =
+        IkConversion{.ik_method = ik_methods().optional(t, "ik_method", IkConversion{}.ik_method)};
+  to.reference_dt = t.number_or("reference_dt", to.reference_dt, Rule::positive());
+  // The reference is sampled at round(duration / reference_dt) + 1 times: at least 2.
+  if (std::llround(duration / to.reference_dt) < 1)
+    t.fail("reference_dt", "expected a sampling interval of at most twice task.duration (" +
+                               format_number(duration) + " s), got " +
+                               format_number(to.reference_dt));
+  if (!ik) {
+    ResolvedRateConversion rr;
+    rr.damping = t.number_or("damping", rr.damping, Rule::positive());
+    rr.k_task = t.number_or("k_task", rr.k_task, Rule::non_negative());
+    to.method = rr;
+  }
+  const std::string other = ik ? "ik" : "resolved_rate";
+  for (std::string_view key : {"ik_method", "damping", "k_task"}) {
+    const bool for_ik = key == "ik_method";
+    if (for_ik != ik)
+      hints.push_back(
+          {key, "only used with conversion = " + in_quotes(for_ik ? "ik" : "resolved_rate") +
+                    ", not " + in_quotes(other)});
+  }
+  return to;
+}
+
+/// Hints for the curve keys the task's curve does not read.
+void add_curve_hints(const CurveParams& curve, std::vector<KeyHint>& hints) {
+  for (const CurveKeyUse& u : curve_key_uses())
+    if (!curve_uses(curve.type, u.key)) {
+      std::vector<std::string_view> names;
+      for (CurveType c : u.curves)
+        names.push_back(to_string(c));
+      hints.push_back({u.key, "not used by curve " + in_quotes(to_string(curve.type)) +
+                                  " (it is a key of: " + joined(names, false) + ")"});
+    }
+}
+
+}  // namespace
+
+TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton, const fs::path& base_dir) {
+  TaskSpec task;
+  const TaskType type = task_types().required(t, "type");
+  task.duration = t.number_or("duration", task.duration, Rule::positive());
+  task.settings = default_alternative<TaskFileSettings>(static_cast<std::size_t>(type));
+  const TaskContext context{skeleton.links.size(), task.duration, base_dir};
+  std::vector<KeyHint> hints;
+  std::visit(
+      [&](auto& settings) {
+        read_settings(t, context, settings);
+        if constexpr (ConvertsToJoints<std::decay_t<decltype(settings)>>)
+          settings.to_joints = read_to_joints(t, task.duration, hints);
+      },
+      task.settings);
+  if (const auto* curve = std::get_if<PeriodicCurveTask>(&task.settings))
+    add_curve_hints(curve->curve, hints);
+  for (KeyHint& h : other_type_hints<TaskFileSettings>(type, "task type"))
+    hints.push_back(std::move(h));
+  for (std::string_view key : {"dt", "enforce_limits", "gravity"})
+    hints.push_back({key, belongs_in("simulator", "task")});
+  finish_with_hints(t, hints);
+  return task;
+}
+
+}  // namespace skelarm::io::detail
