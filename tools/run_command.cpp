@@ -21,6 +21,7 @@
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
 #include "products.hpp"
+#include "report/thresholds.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -126,6 +127,22 @@ Scenario portable_scenario(const LoadedScenario& loaded) {
   return s;
 }
 
+namespace {
+
+/// The loader checks only a threshold's syntax; its metric is checked right after load,
+/// located at its value (until report::check_threshold_metrics takes this over).
+void check_threshold_metrics(const Scenario& s) {
+  for (const ThresholdSpec& th : s.report.thresholds) {
+    try {
+      (void)report::threshold_from_spec(th);
+    } catch (const std::invalid_argument& e) {
+      th.where.fail(e.what());
+    }
+  }
+}
+
+}  // namespace
+
 LoadedScenario load_for_run(const std::optional<fs::path>& file,
                             const io::ScenarioOverrides& overrides) {
   LoadedScenario l;
@@ -138,6 +155,7 @@ LoadedScenario load_for_run(const std::optional<fs::path>& file,
     l.source = "built-in reach.toml";
   }
   l.scenario = io::apply_overrides(std::move(l.scenario), overrides);
+  check_threshold_metrics(l.scenario);
   return l;
 }
 
@@ -150,6 +168,7 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file,
   if (has_config) {
     l.source = log_file.string() + " [extra.source_config]";
     l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
+    check_threshold_metrics(l.scenario);
   } else if (allow_log_only && log.arm) {
     l.source = log_file.string();
     l.log_only = true;

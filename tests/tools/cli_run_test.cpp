@@ -55,6 +55,21 @@ TEST_CASE("a bad scenario exits 2 with a located message and writes nothing", "[
   CHECK(!fs::exists(dir / "out"));
 }
 
+TEST_CASE("an unknown threshold metric exits 2 at its value before anything runs", "[cli][run]") {
+  const fs::path dir = fresh_dir("bad_threshold");
+  const fs::path bad = dir / "bad.toml";
+  std::ofstream(bad) << "[skeleton]\n[[skeleton.link]]\nlength = 1.0\nmass = 1.0\ninertia = 0.1\n"
+                        "[task]\ntype = \"reaching\"\ntarget = [1.0, 0.0]\n"
+                        "[controller]\ntype = \"computed_torque\"\n"
+                        "[report.thresholds]\n\"endpoint.final_eror\" = 0.1\n";
+  const auto r = test::run_skelarm({"run", bad.string()}, dir);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::StartsWith("skelarm: " + bad.string() +
+                                      ":12:25: report.thresholds.\"endpoint.final_eror\": "));
+  CHECK_THAT(r.err, Catch::Contains("endpoint.final_eror"));
+  CHECK(!fs::exists(dir / "out"));
+}
+
 TEST_CASE("run --out, overrides, and determinism", "[cli][run]") {
   const fs::path dir = fresh_dir("run_out");
   const fs::path ctrl = dir / "pd.toml";
