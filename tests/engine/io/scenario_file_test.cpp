@@ -518,6 +518,16 @@ TEST_CASE("located errors: [task] by type", "[io][scenario]") {
       {with_task("type = \"periodic_curve\"\ncurve = \"circle\"\nschedule = \"linear\"\n"),
        "bad.toml:14:12: task.schedule: not used by task type \"periodic_curve\" (it is a key of: "
        "reaching, multi_target_reaching, joint_reaching)"},
+      // Keys of other types (the lists come from the settings variant's alternatives).
+      {with_task("type = \"joint_reaching\"\nq_target = [1, 2]\nconversion = \"ik\"\n"),
+       "bad.toml:14:14: task.conversion: not used by task type \"joint_reaching\" (it is a key "
+       "of: reaching, multi_target_reaching, periodic_curve, trajectory_tracking)"},
+      {with_task("type = \"reaching\"\ntarget = [1, 1]\nfile = \"x\"\n"),
+       "bad.toml:14:8: task.file: not used by task type \"reaching\" (it is a key of: "
+       "trajectory_tracking, joint_trajectory_tracking)"},
+      {with_task("type = \"joint_trajectory_tracking\"\nfile = \"x\"\nreference_dt = 0.1\n"),
+       "bad.toml:14:16: task.reference_dt: not used by task type \"joint_trajectory_tracking\" "
+       "(it is a key of: reaching, multi_target_reaching, periodic_curve, trajectory_tracking)"},
       // trajectory_tracking / joint_trajectory_tracking
       {with_task("type = \"trajectory_tracking\"\n"),
        "bad.toml:11:1: task.file: missing required key; expected a string (the recording, a "
