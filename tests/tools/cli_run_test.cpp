@@ -5,8 +5,8 @@
 
 #include "cli_run.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "test_support.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 using namespace skelarm;
 namespace fs = std::filesystem;
@@ -51,7 +51,8 @@ TEST_CASE("a bad scenario exits 2 with a located message and writes nothing", "[
                         "[controller]\ntype = \"computed_torque\"\nkp_gain = 3.0\n";
   const auto r = test::run_skelarm({"run", bad.string()}, dir);
   CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Catch::StartsWith("skelarm: " + bad.string() + ":11:1: controller.kp_gain: unknown key"));
+  CHECK_THAT(r.err, Catch::StartsWith("skelarm: " + bad.string() +
+                                      ":11:1: controller.kp_gain: unknown key"));
   CHECK(!fs::exists(dir / "out"));
 }
 
@@ -87,8 +88,9 @@ TEST_CASE("run --out, overrides, and determinism", "[cli][run]") {
   CHECK(la == lb);
   CHECK(io::write_state_log_bytes(la) == io::write_state_log_bytes(lb));
 
-  const auto pd = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "pd", "--controller",
-                                     ctrl.string(), "--pose=30,60", "--quiet"}, dir);
+  const auto pd = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "pd",
+                                     "--controller", ctrl.string(), "--pose=30,60", "--quiet"},
+                                    dir);
   INFO(pd.err);
   // PD tracks worse than computed torque: the run finishes and fails reach.toml's thresholds.
   REQUIRE(pd.exit_code == 1);
@@ -101,10 +103,13 @@ TEST_CASE("run --out, overrides, and determinism", "[cli][run]") {
   CHECK_THAT(bad_pose.err, Catch::Contains("--pose: expected 2 values"));
 }
 
-TEST_CASE("rerun reproduces a run bit for bit, also from the reference implementation", "[cli][rerun]") {
+TEST_CASE("rerun reproduces a run bit for bit, also from the reference implementation",
+          "[cli][rerun]") {
   const fs::path dir = fresh_dir("rerun");
-  REQUIRE(test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "first", "--quiet"}, dir).exit_code == 0);
-  const auto r = test::run_skelarm({"rerun", "first/run.sklog.npz", "--out", "again", "--quiet"}, dir);
+  REQUIRE(test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "first", "--quiet"}, dir)
+              .exit_code == 0);
+  const auto r =
+      test::run_skelarm({"rerun", "first/run.sklog.npz", "--out", "again", "--quiet"}, dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   require_same_channels(io::read_state_log(dir / "first/run.sklog.npz"),
@@ -125,17 +130,20 @@ TEST_CASE("rerun reproduces a run bit for bit, also from the reference implement
     INFO("channel " << c.name);
     SKELARM_REQUIRE_NEAR(ours.data(ours.index(c.name)), theirs.data(theirs.index(c.name)), 0, 1e-9);
   }
-  for (std::size_t k = 0; k < ours.frames(); ++k) REQUIRE(ours.time()[k] == theirs.time()[k]);
+  for (std::size_t k = 0; k < ours.frames(); ++k)
+    REQUIRE(ours.time()[k] == theirs.time()[k]);
 }
 
 TEST_CASE("export and export-config", "[cli][export]") {
   const fs::path dir = fresh_dir("export");
-  REQUIRE(test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "r", "--quiet"}, dir).exit_code == 0);
+  REQUIRE(test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "r", "--quiet"}, dir)
+              .exit_code == 0);
   const auto csv = test::run_skelarm({"export", "r/run.sklog.npz", "--format", "csv"}, dir);
   REQUIRE(csv.exit_code == 0);
   CHECK_THAT(csv.out, Catch::StartsWith("time,q.j1,q.j2,dq.j1,dq.j2,tau.j1,tau.j2,q_ref.j1"));
   CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 1002);
-  const auto json = test::run_skelarm({"export", "r/run.sklog.npz", "--format", "json", "-o", "r.json"}, dir);
+  const auto json =
+      test::run_skelarm({"export", "r/run.sklog.npz", "--format", "json", "-o", "r.json"}, dir);
   REQUIRE(json.exit_code == 0);
   const auto j = nlohmann::json::parse(test::read_text(dir / "r.json"));
   CHECK(j["schema_version"] == 1);
@@ -160,14 +168,16 @@ TEST_CASE("batch runs scenarios x controllers in parallel, one folder each", "[c
   std::ofstream(ff) << "[controller]\ntype = \"inverse_dynamics_pd\"\n";
   const fs::path ct = dir / "ct.toml";
   std::ofstream(ct) << "[controller]\ntype = \"computed_torque\"\n";
-  const auto r = test::run_skelarm({"batch", scenario_path("reach.toml"), scenario_path("joint_reach.toml"),
-                                    "--controller", ff.string(), "--controller", ct.string(),
-                                    "--jobs", "2", "--out", "cmp", "--quiet"}, dir);
+  const auto r = test::run_skelarm(
+      {"batch", scenario_path("reach.toml"), scenario_path("joint_reach.toml"), "--controller",
+       ff.string(), "--controller", ct.string(), "--jobs", "2", "--out", "cmp", "--quiet"},
+      dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   for (const char* f : {"reach-ff", "reach-ct", "joint_reach-ff", "joint_reach-ct"})
     CHECK(fs::exists(dir / "cmp" / f / "run.sklog.npz"));
-  const auto bad = test::run_skelarm({"batch", scenario_path("reach.toml"), "missing.toml", "--out", "cmp2"}, dir);
+  const auto bad = test::run_skelarm(
+      {"batch", scenario_path("reach.toml"), "missing.toml", "--out", "cmp2"}, dir);
   CHECK(bad.exit_code == 2);
   CHECK(!fs::exists(dir / "cmp2"));
 }
@@ -192,7 +202,8 @@ TEST_CASE("every example scenario runs", "[cli][scenarios]") {
   const auto r = test::run_skelarm(args, dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  for (const std::string& f : files) CHECK(fs::exists(dir / "all" / fs::path(f).stem() / "run.sklog.npz"));
+  for (const std::string& f : files)
+    CHECK(fs::exists(dir / "all" / fs::path(f).stem() / "run.sklog.npz"));
 }
 
 TEST_CASE("the reference implementation's recording drives a tracking task", "[cli][scenarios]") {
