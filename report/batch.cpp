@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "report/escape.hpp"
 #include "report/html_text.hpp"
 
 namespace skelarm::report {
@@ -74,13 +75,14 @@ constexpr std::string_view kSortJs = R"js(
 std::string sort_head(std::string_view label, std::string_view unit, bool numeric) {
   std::string out = std::string("<th scope=\"col\" data-type=\"") + (numeric ? "num" : "text") +
                     "\" aria-sort=\"none\"><button type=\"button\" class=\"sort\">" +
-                    html_escape(label);
-  if (!unit.empty()) out += "<span class=\"unit\">" + html_escape(unit) + "</span>";
+                    escape(label, Markup::html);
+  if (!unit.empty()) out += "<span class=\"unit\">" + escape(unit, Markup::html) + "</span>";
   return out + "</button></th>";
 }
 
 std::string text_td(std::string_view text) {
-  return "<td data-sort=\"" + html_escape(text) + "\">" + html_escape(text) + "</td>";
+  return "<td data-sort=\"" + escape(text, Markup::html) + "\">" + escape(text, Markup::html) +
+         "</td>";
 }
 
 }  // namespace
@@ -184,7 +186,7 @@ std::string batch_index_html(const std::vector<BatchRow>& rows, std::string_view
   const auto passed = std::count_if(rows.begin(), rows.end(), [](auto& r) { return r.passed; });
 
   std::string out = detail::page_open(title, kBatchCss);
-  out += "<main>\n<header><h1>" + html_escape(title) + "</h1></header>\n<section>\n";
+  out += "<main>\n<header><h1>" + escape(title, Markup::html) + "</h1></header>\n<section>\n";
   out += "<p id=\"counts\">" + std::to_string(rows.size()) + " runs: " + std::to_string(passed) +
          " passed, " + std::to_string(rows.size() - static_cast<std::size_t>(passed)) +
          " failed. Click a heading to sort; the best (lowest) value of each metric is marked "
@@ -197,13 +199,13 @@ std::string batch_index_html(const std::vector<BatchRow>& rows, std::string_view
   out += "</tr></thead><tbody>\n";
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const BatchRow& row = rows[r];
-    out += "<tr data-run=\"" + html_escape(row.name) + "\"><td data-sort=\"" +
-           html_escape(row.name) + "\">";
+    out += "<tr data-run=\"" + escape(row.name, Markup::html) + "\"><td data-sort=\"" +
+           escape(row.name, Markup::html) + "\">";
     if (row.report.empty())
-      out += html_escape(row.name);
+      out += escape(row.name, Markup::html);
     else
-      out += "<a href=\"" + html_escape(url_path_escape(row.report.generic_string())) + "\">" +
-             html_escape(row.name) + "</a>";
+      out += "<a href=\"" + escape(url_path_escape(row.report.generic_string()), Markup::html) +
+             "\">" + escape(row.name, Markup::html) + "</a>";
     out += "</td>" + text_td(row.scenario) + text_td(row.controller);
     // Sort key of the result: passed runs first, diverged ones last.
     const char* result = row.diverged ? "DIVERGED" : row.passed ? "PASS" : "FAIL";
@@ -221,7 +223,7 @@ std::string batch_index_html(const std::vector<BatchRow>& rows, std::string_view
       }
       const bool is_best = std::find(best[c].begin(), best[c].end(), r) != best[c].end();
       const std::string exact = json_text(*v);
-      const std::string shown = html_escape(format_readable(v->get<double>()));
+      const std::string shown = escape(format_readable(v->get<double>()), Markup::html);
       out += std::string("<td class=\"num") + (is_best ? " best" : "") + "\" data-metric=\"" +
              std::string(columns[c].path) + "\" data-sort=\"" + exact + "\" title=\"" + exact +
              "\">" + (is_best ? "<strong>" + shown + "</strong>" : shown) + "</td>";

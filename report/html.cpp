@@ -11,7 +11,9 @@
 #include <system_error>
 
 #include "report/base64.hpp"
+#include "report/escape.hpp"
 #include "report/html_text.hpp"
+#include "report/metric_catalogue.hpp"
 
 namespace skelarm::report {
 
@@ -24,7 +26,7 @@ namespace {
 // Values of the metrics document as table cells.
 
 std::string esc(std::string_view s) {
-  return html_escape(s);
+  return escape(s, Markup::html);
 }
 
 /// The reason metrics.json gives for a null metric, or "".
@@ -216,28 +218,28 @@ std::string summary_section(const Json& m) {
                          {"Time step", "run.dt", "s"},
                          {"Recorded frames", "run.frames", ""}});
 
-  // Headline figures, each with its threshold-able metric path for reference.
-  static const Row headline[] = {
-      {"Final endpoint error", "endpoint.final_error", "m"},
-      {"Endpoint error RMS", "endpoint_error.rms_norm", "m"},
-      {"Joint error RMS", "joint_error.rms_norm", "rad"},
-      {"Target reached", "endpoint.reached", ""},
-      {"Settle time", "endpoint.settle_time", "s"},
-      {"Peak |torque|", "torque.peak_abs", "N·m"},
+  // Headline figures: catalogued metrics, shown with their path and the catalogue's unit.
+  static const std::pair<std::string_view, std::string_view> headline[] = {
+      {"Final endpoint error", "endpoint.final_error"},
+      {"Endpoint error RMS", "endpoint_error.rms_norm"},
+      {"Joint error RMS", "joint_error.rms_norm"},
+      {"Target reached", "endpoint.reached"},
+      {"Settle time", "endpoint.settle_time"},
+      {"Peak |torque|", "torque.peak_abs"},
   };
   out += "<div class=\"facts\" id=\"headline\">\n";
-  for (const Row& r : headline) {
-    const Json* v = find_path(m, r.path);
+  for (const auto& [label, path] : headline) {
+    const Json* v = find_path(m, path);
     std::string text = "n/a", title;
     if (v && !v->is_null()) {
-      text = readable(*v, r.unit);
+      text = readable(*v, catalogued_metric(path).unit);
       title = json_text(*v);
     } else {
-      title = v ? reason_for(m, r.path) : "not in metrics.json";
+      title = v ? reason_for(m, path) : "not in metrics.json";
     }
-    out += "<div class=\"fact\" data-metric=\"" + esc(r.path) + "\"><div class=\"k\">" +
-           esc(r.label) + " <code>" + esc(r.path) + "</code></div><div class=\"v\" title=\"" +
-           esc(title) + "\">" + esc(text) + "</div></div>\n";
+    out += "<div class=\"fact\" data-metric=\"" + esc(path) + "\"><div class=\"k\">" + esc(label) +
+           " <code>" + esc(path) + "</code></div><div class=\"v\" title=\"" + esc(title) + "\">" +
+           esc(text) + "</div></div>\n";
   }
   out += "</div>\n";
 

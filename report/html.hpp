@@ -12,14 +12,14 @@ namespace skelarm::report {
 
 /// Everything the report page shows.
 struct ReportPage {
-  nlohmann::ordered_json metrics;  ///< the metrics.json document (schema_version 1)
-  std::string scenario_toml;       ///< the resolved scenario, shown verbatim; empty = not shown
-  std::filesystem::path run_dir;   ///< folder with path.png, plots/*.png, frames/frame_NNNNN.png
-  int max_frames{120};             ///< most animation frames embedded, evenly spaced; ≤ 0 = none
+  nlohmann::ordered_json metrics{};  ///< the metrics.json document (schema_version 1)
+  std::string scenario_toml{};       ///< the resolved scenario, shown verbatim; empty = not shown
+  std::filesystem::path run_dir{};   ///< folder with path.png, plots/*.png, frames/frame_NNNNN.png
+  int max_frames{120};  ///< most animation frames embedded, evenly spaced; ≤ 0 = none
   /// s, the simulated time of each frame file in frame order; when empty or of another length
   /// the times are spread evenly over [0, run.final_time] and the page says they are approximate.
-  std::vector<double> frame_times;
-  std::string title;  ///< page title; empty = "skelarm report — <scenario>"
+  std::vector<double> frame_times{};
+  std::string title{};  ///< page title; empty = "skelarm report — <scenario>"
 };
 
 /// What went into a page, by size (bytes of base64 text in the page).

@@ -1,37 +1,12 @@
 #include "report/html_text.hpp"
 
+#include "report/escape.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 namespace skelarm::report {
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size() + text.size() / 8);
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string script_json(const nlohmann::ordered_json& value) {
   const std::string text =
@@ -198,7 +173,7 @@ std::string page_open(std::string_view title, std::string_view extra_css) {
       "style-src 'unsafe-inline'; script-src 'unsafe-inline'; base-uri 'none'; form-action "
       "'none'\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  out += "<title>" + html_escape(title) + "</title>\n<style>";
+  out += "<title>" + escape(title, Markup::html) + "</title>\n<style>";
   out += kCss;
   out += extra_css;
   out += "</style>\n</head>\n<body data-ready=\"0\" data-broken-images=\"-1\">\n";

@@ -1,5 +1,6 @@
 #pragma once
-/// @file Text helpers shared by the HTML pages: escaping for HTML, <script> and URLs, readable
+/// @file Text helpers shared by the HTML pages: escaping for <script> and URLs (escape.hpp
+/// escapes HTML text), readable
 /// number formatting, dotted-path lookup in a metrics document.
 
 #include <nlohmann/json.hpp>
@@ -7,10 +8,6 @@
 #include <string_view>
 
 namespace skelarm::report {
-
-/// `text` with & < > " ' replaced by character references: safe as element text and as a
-/// quoted attribute value.
-std::string html_escape(std::string_view text);
 
 /// `value` as JSON text that is safe inside a <script> element: every <, > and & (which JSON
 /// only has inside strings) is written as \u003c, \u003e, \u0026, so no "</script" or "<!--"

@@ -31,8 +31,4 @@ std::optional<Divergence> divergence(const Metrics& m);
 std::string junit_xml(std::string_view suite, const std::vector<ThresholdResult>& results,
                       const std::optional<Divergence>& divergence, double time_s = 0.0);
 
-/// `text` escaped for XML character data (attribute = false) or a double-quoted attribute
-/// value (attribute = true: tab, newline and carriage return as character references).
-std::string xml_escape(std::string_view text, bool attribute);
-
 }  // namespace skelarm::report

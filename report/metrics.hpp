@@ -1,7 +1,8 @@
 #pragma once
 /// @file Tracking-error, reaching, effort, limit, IK and MPC metrics of one run (DESIGN.md
 /// "Metrics"), computed from its StateLog as plain values. metrics_json.hpp writes them as
-/// metrics.json; thresholds.hpp checks them against bounds.
+/// metrics.json; thresholds.hpp checks them against bounds; metric_catalogue.hpp names the
+/// ones a threshold may read.
 ///
 /// Conventions (all over the N recorded frames k = 0..N−1 at the log's times t_k):
 /// - integrals (IAE, ISE, ITAE, ∫|τ|² dt) use the trapezoid rule over the frame times;
@@ -19,13 +20,11 @@
 #include <string>
 #include <string_view>
 #include <utility>
-#include <variant>
 #include <vector>
 
 #include "engine/model/arm_model.hpp"
 #include "engine/plan/conversion.hpp"
 #include "engine/plan/reference.hpp"
-#include "engine/io/scenario.hpp"
 #include "engine/sim/simulate.hpp"
 #include "engine/sim/state_log.hpp"
 
@@ -42,16 +41,16 @@ struct ReachTarget {
 
 /// Where a run came from, copied into metrics.json's "context" block.
 struct ReportContext {
-  std::string scenario;                 ///< scenario name (the file's stem)
-  std::string scenario_toml;            ///< resolved scenario TOML text; its SHA-256 is written
-  std::string version;                  ///< program version, e.g. "0.1.0"
-  std::string git_revision;             ///< commit the program was built from
-  std::string build_type;               ///< CMake build type
-  std::optional<std::string> renderer;  ///< GL renderer string; nullopt when nothing rendered
-  std::optional<std::string> log_file;  ///< the run's .sklog.npz; nullopt when none was written
-  std::string producer{"skelarm"};      ///< what wrote metrics.json
-  std::string created_at;  ///< ISO-8601 UTC; empty: compute_metrics stamps the current time
-  std::vector<std::pair<std::string, double>> wall_time_s;  ///< (stage, s) in stage order
+  std::string scenario{};                 ///< scenario name (the file's stem)
+  std::string scenario_toml{};            ///< resolved scenario TOML text; its SHA-256 is written
+  std::string version{};                  ///< program version, e.g. "0.1.0"
+  std::string git_revision{};             ///< commit the program was built from
+  std::string build_type{};               ///< CMake build type
+  std::optional<std::string> renderer{};  ///< GL renderer string; nullopt when nothing rendered
+  std::optional<std::string> log_file{};  ///< the run's .sklog.npz; nullopt when none was written
+  std::string producer{"skelarm"};        ///< what wrote metrics.json
+  std::string created_at{};  ///< ISO-8601 UTC; empty: compute_metrics stamps the current time
+  std::vector<std::pair<std::string, double>> wall_time_s{};  ///< (stage, s) in stage order
 };
 
 /// Everything compute_metrics reads. The references must outlive the call.
@@ -74,82 +73,77 @@ struct MetricsInput {
   ReportContext context{};
 };
 
-/// The MetricsInput of a run built by build_run from `s` and simulated into `run`. References
-/// `built` and `run`, which must outlive the result's use.
-MetricsInput metrics_input(const Scenario& s, const BuiltRun& built, const ControlledRun& run,
-                           ReportContext context = {});
-
 /// Statistics of an error signal e_k (joint: rad, endpoint: m).
 struct ErrorStatistics {
-  double rms_norm{0};           ///< sqrt(mean_k |e_k|²)
-  double max_norm{0};           ///< max_k |e_k|
-  double mean_norm{0};          ///< mean_k |e_k|
-  double final_norm{0};         ///< |e_{N−1}|
-  double iae{0};                ///< ∫|e| dt (unit·s)
-  double ise{0};                ///< ∫|e|² dt (unit²·s)
-  double itae{0};               ///< ∫ t|e| dt (unit·s²)
-  std::vector<double> rms;      ///< per component sqrt(mean_k e_k,j²)
-  std::vector<double> max_abs;  ///< per component max_k |e_k,j|
+  double rms_norm{0};             ///< sqrt(mean_k |e_k|²)
+  double max_norm{0};             ///< max_k |e_k|
+  double mean_norm{0};            ///< mean_k |e_k|
+  double final_norm{0};           ///< |e_{N−1}|
+  double iae{0};                  ///< ∫|e| dt (unit·s)
+  double ise{0};                  ///< ∫|e|² dt (unit²·s)
+  double itae{0};                 ///< ∫ t|e| dt (unit·s²)
+  std::vector<double> rms{};      ///< per component sqrt(mean_k e_k,j²)
+  std::vector<double> max_abs{};  ///< per component max_k |e_k,j|
   bool operator==(const ErrorStatistics&) const = default;
 };
 
 /// A tracking error block: component names and the statistics, or nullopt (see unavailable).
 struct TrackingError {
-  std::vector<std::string> columns;  ///< "j1".. or "x", "y"
-  std::optional<ErrorStatistics> stats;
+  std::vector<std::string> columns{};  ///< "j1".. or "x", "y"
+  std::optional<ErrorStatistics> stats{};
 };
 
 /// Reaching figures (m, s).
 struct EndpointMetrics {
-  std::optional<Eigen::Vector2d> start;  ///< p(q_0)
-  std::optional<Eigen::Vector2d> final;  ///< p(q_{N−1})
-  std::optional<Eigen::Vector2d> target;
-  std::optional<double> final_error;  ///< |p(q_{N−1}) − target|
-  std::optional<double> tolerance;
-  std::optional<bool> reached;                        ///< final_error <= tolerance
-  std::optional<double> first_time_within_tolerance;  ///< first t_k with |p_k − target| <= tol
-  std::optional<double> settle_time;  ///< t_k starting the final stretch within the tolerance
+  std::optional<Eigen::Vector2d> start{};  ///< p(q_0)
+  std::optional<Eigen::Vector2d> final{};  ///< p(q_{N−1})
+  std::optional<Eigen::Vector2d> target{};
+  std::optional<double> final_error{};  ///< |p(q_{N−1}) − target|
+  std::optional<double> tolerance{};
+  std::optional<bool> reached{};                        ///< final_error <= tolerance
+  std::optional<double> first_time_within_tolerance{};  ///< first t_k with |p_k − target| <= tol
+  std::optional<double> settle_time{};  ///< t_k starting the final stretch within the tolerance
   /// max_k max(0, (p_k − target)·u), u the unit vector from start to target
-  std::optional<double> overshoot;
-  std::optional<double> min_error;  ///< min_k |p_k − target|
+  std::optional<double> overshoot{};
+  std::optional<double> min_error{};  ///< min_k |p_k − target|
 };
 
 /// Effort figures (N·m).
 struct TorqueMetrics {
-  std::vector<std::string> columns;
-  std::optional<double> peak_abs;             ///< max over joints and frames of |τ|
-  std::optional<double> rms;                  ///< sqrt(mean_k |τ_k|²)
-  std::optional<double> integral_squared;     ///< ∫|τ|² dt (N²·m²·s)
-  std::optional<double> saturation_fraction;  ///< frames with a joint at its bound / N
-  std::vector<double> tau_max;                ///< per joint; empty = unbounded
-  std::vector<double> peak_abs_per_joint;     ///< empty when unavailable
-  std::vector<double> rms_per_joint;          ///< empty when unavailable
+  std::vector<std::string> columns{};
+  std::optional<double> peak_abs{};             ///< max over joints and frames of |τ|
+  std::optional<double> rms{};                  ///< sqrt(mean_k |τ_k|²)
+  std::optional<double> integral_squared{};     ///< ∫|τ|² dt (N²·m²·s)
+  std::optional<double> saturation_fraction{};  ///< frames with a joint at its bound / N
+  std::vector<double> tau_max{};                ///< per joint; empty = unbounded
+  std::vector<double> peak_abs_per_joint{};     ///< empty when unavailable
+  std::vector<double> rms_per_joint{};          ///< empty when unavailable
 };
 
 /// Joint-limit contacts from the logged q.
 struct LimitMetrics {
-  std::optional<int> contacts;          ///< transitions of a joint into a limit (frame 0 counts)
-  std::optional<double> time_at_limit;  ///< s with any joint at a limit
-  std::vector<int> per_joint_contacts;
+  std::optional<int> contacts{};          ///< transitions of a joint into a limit (frame 0 counts)
+  std::optional<double> time_at_limit{};  ///< s with any joint at a limit
+  std::vector<int> per_joint_contacts{};
 };
 
 /// Health of the IK conversion of the reference.
 struct IkMetrics {
-  std::optional<int> samples;  ///< nullopt when the reference was not converted by IK
+  std::optional<int> samples{};  ///< nullopt when the reference was not converted by IK
   int not_converged{0};
-  std::optional<double> max_residual;  ///< m
+  std::optional<double> max_residual{};  ///< m
 };
 
 /// MPC solver statistics over the frames with a solve (mpc_status finite and non-zero).
 struct MpcMetrics {
   int solves{0};
-  std::optional<double> solve_time_mean;  ///< s
-  std::optional<double> solve_time_p95;   ///< s, nearest rank
-  std::optional<double> solve_time_max;   ///< s
-  std::optional<double> evaluations_mean;
-  std::map<int, int> status_counts;  ///< NLopt result code → frames
+  std::optional<double> solve_time_mean{};  ///< s
+  std::optional<double> solve_time_p95{};   ///< s, nearest rank
+  std::optional<double> solve_time_max{};   ///< s
+  std::optional<double> evaluations_mean{};
+  std::map<int, int> status_counts{};  ///< NLopt result code → frames
   int fallbacks{0};
-  std::optional<double> max_violation;  ///< rad; nullopt without the mpc_max_violation channel
+  std::optional<double> max_violation{};  ///< rad; nullopt without the mpc_max_violation channel
 };
 
 /// The run itself.
@@ -168,32 +162,24 @@ struct RunMetrics {
 
 /// All metrics of a run.
 struct Metrics {
-  ReportContext context;
-  std::string scenario_sha256;  ///< hex SHA-256 of context.scenario_toml
-  RunMetrics run;
-  TrackingError joint_error;
-  TrackingError endpoint_error;
-  EndpointMetrics endpoint;
-  TorqueMetrics torque;
-  LimitMetrics limits;
-  IkMetrics ik;
-  std::optional<MpcMetrics> mpc;  ///< nullopt when the log has no mpc_* channels
+  ReportContext context{};
+  std::string scenario_sha256{};  ///< hex SHA-256 of context.scenario_toml
+  RunMetrics run{};
+  TrackingError joint_error{};
+  TrackingError endpoint_error{};
+  EndpointMetrics endpoint{};
+  TorqueMetrics torque{};
+  LimitMetrics limits{};
+  IkMetrics ik{};
+  std::optional<MpcMetrics> mpc{};  ///< nullopt when the log has no mpc_* channels
   /// (metrics.json path, reason) for every value that is null, in metrics.json order.
-  std::vector<std::pair<std::string, std::string>> unavailable;
+  std::vector<std::pair<std::string, std::string>> unavailable{};
 };
 
 /// Compute every metric. Throws std::invalid_argument when the log has no frames, no q channel
 /// of the arm's width, a channel of the wrong width, non-finite or decreasing times, or a
 /// tau_max that is neither one value nor one per joint or not > 0.
 Metrics compute_metrics(const MetricsInput& in);
-
-/// A metric's value: numbers (counts included) as double, booleans as bool.
-using MetricValue = std::variant<double, bool>;
-
-/// The metric at a dotted known_metrics() path (e.g. "endpoint.final_error"), or nullopt when
-/// it is unavailable (unavailable_reason says why). Throws std::invalid_argument for a path
-/// that is not in known_metrics().
-std::optional<MetricValue> metric_value(const Metrics& m, std::string_view path);
 
 /// Why the metric at `path` is null: its own entry in m.unavailable, else the entry of the
 /// nearest enclosing block ("mpc" for "mpc.fallbacks"); empty when it is available.

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/io/metric_paths.hpp"
 #include "engine/base/text.hpp"
 
 namespace skelarm::report {
@@ -20,27 +19,12 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string known_list() {
-  std::string known;
-  for (const MetricPath& k : known_metrics())
-    known += (known.empty() ? "" : ", ") + std::string(k.name);
-  return known;
-}
-
-const MetricPath& known_metric(std::string_view name) {
-  const MetricPath* metric = find_metric(name);
-  if (metric == nullptr)
-    throw std::invalid_argument("unknown metric '" + std::string(name) +
-                                "' (known: " + known_list() + ")");
-  return *metric;
-}
-
-void check_kind(const MetricPath& metric, Threshold::Op op, const std::string& context) {
-  const std::string name(metric.name);
+void check_kind(const MetricInfo& metric, Threshold::Op op, const std::string& context) {
+  const std::string name(metric.path);
   if (metric.kind == MetricKind::boolean && op != Threshold::Op::eq)
     throw std::invalid_argument(context + "'" + name + "' is a boolean metric: use " + name +
                                 "==true or " + name + "==false");
-  if (metric.kind == MetricKind::number && op != Threshold::Op::le)
+  if (is_numeric(metric.kind) && op != Threshold::Op::le)
     throw std::invalid_argument(context + "'" + name + "' is a numeric metric: use " + name +
                                 "<=NUMBER (an inclusive maximum)");
 }
@@ -83,7 +67,7 @@ Threshold parse_threshold(std::string_view text) {
   t.op = op;
   t.source = std::string(kSourceCommandLine);
   t.metric = std::string(trim(text.substr(0, at)));
-  const MetricPath& metric = known_metric(t.metric);
+  const MetricInfo& metric = catalogued_metric(t.metric);
   check_kind(metric, op, context);
   std::string_view value = trim(text.substr(at + 2));
   if (op == Threshold::Op::eq) {
@@ -107,7 +91,7 @@ Threshold parse_threshold(std::string_view text) {
 }
 
 Threshold threshold_from_spec(const ThresholdSpec& spec) {
-  const MetricPath& metric = known_metric(spec.metric);
+  const MetricInfo& metric = catalogued_metric(spec.metric);
   Threshold t;
   t.metric = spec.metric;
   t.source = std::string(kSourceScenario);
@@ -149,7 +133,7 @@ std::vector<ThresholdResult> check_thresholds(const Metrics& m,
   std::vector<ThresholdResult> results;
   results.reserve(thresholds.size());
   for (const Threshold& t : thresholds) {
-    check_kind(known_metric(t.metric), t.op, "threshold '" + describe(t) + "': ");
+    check_kind(catalogued_metric(t.metric), t.op, "threshold '" + describe(t) + "': ");
     ThresholdResult r;
     r.threshold = t;
     r.value = metric_value(m, t.metric);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/io/scenario.hpp"
+#include "report/metric_catalogue.hpp"
 #include "report/metrics.hpp"
 
 namespace skelarm::report {
@@ -19,7 +20,7 @@ namespace skelarm::report {
 inline constexpr std::string_view kSourceScenario = "scenario";
 inline constexpr std::string_view kSourceCommandLine = "command line";
 
-/// One bound on a metric of known_metrics().
+/// One bound on a metric of metric_catalogue().
 struct Threshold {
   enum class Op { le, eq };
   std::string metric;      ///< dotted metrics.json path
@@ -63,7 +64,7 @@ struct ThresholdResult {
 
 /// Check each threshold against `m`. A threshold on an unavailable metric fails, and its
 /// message says why the metric is unavailable. Throws std::invalid_argument for a metric
-/// that is not in known_metrics() or a threshold whose op does not fit the metric's kind.
+/// that is not in metric_catalogue() or a threshold whose op does not fit the metric's kind.
 std::vector<ThresholdResult> check_thresholds(const Metrics& m,
                                               const std::vector<Threshold>& thresholds);
 

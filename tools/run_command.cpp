@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -16,11 +16,13 @@
 #include <system_error>
 
 #include "cli_values.hpp"
+#include "engine/base/text.hpp"
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/run_record.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/base/text.hpp"
 #include "products.hpp"
+#include "report/metric_catalogue.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -29,7 +31,9 @@ namespace {
 
 std::atomic<int> g_interrupted{0};
 
-extern "C" void on_signal(int sig) { g_interrupted.store(sig); }
+extern "C" void on_signal(int sig) {
+  g_interrupted.store(sig);
+}
 
 // A folder beside `out` that is removed unless committed into place.
 class StagingFolder {
@@ -83,12 +87,6 @@ class StagingFolder {
   bool committed_{false};
 };
 
-MetaValue vector_meta(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  MetaValue::Array a;
-  for (double x : v) a.emplace_back(x);
-  return MetaValue(std::move(a));
-}
-
 MetaValue provenance() {
   MetaValue p;
   p["program"] = "skelarm";
@@ -103,7 +101,9 @@ MetaValue provenance() {
   return p;
 }
 
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+bool stderr_is_terminal() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
 
 }  // namespace
 
@@ -133,10 +133,12 @@ LoadedScenario load_for_run(const std::optional<fs::path>& file,
     l.source = "built-in reach.toml";
   }
   l.scenario = io::apply_overrides(std::move(l.scenario), overrides);
+  report::check_threshold_metrics(l.scenario, l.source);
   return l;
 }
 
-LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file, bool allow_log_only) {
+LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file,
+                                 bool allow_log_only) {
   const MetaValue* config = log.extra.find("source_config");
   const bool has_config = config && config->is_table() && !config->table().empty();
   LoadedScenario l;
@@ -144,6 +146,7 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file, 
   if (has_config) {
     l.source = log_file.string() + " [extra.source_config]";
     l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
+    report::check_threshold_metrics(l.scenario, l.source);
   } else if (allow_log_only && log.arm) {
     l.source = log_file.string();
     l.log_only = true;
@@ -175,12 +178,14 @@ BuiltRun build_loaded(const LoadedScenario& loaded) {
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
                                 RunStatus* status, std::string* reason) {
   BuiltRun built = build_loaded(loaded);
-  for (const std::string& w : built.warnings) std::cerr << "skelarm: warning: " << w << '\n';
+  for (const std::string& w : built.warnings)
+    std::cerr << "skelarm: warning: " << w << '\n';
 
   const bool show = !options.quiet && stderr_is_terminal();
   const auto start = std::chrono::steady_clock::now();
   built.options.progress = [&](long k, long steps) {
-    if (int sig = g_interrupted.load()) throw Interrupted("interrupted by signal " + std::to_string(sig));
+    if (int sig = g_interrupted.load())
+      throw Interrupted("interrupted by signal " + std::to_string(sig));
     if (!show) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -189,26 +194,15 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
                  100.0 * static_cast<double>(k) / static_cast<double>(steps), k, steps, elapsed);
     if (k == steps) std::fputc('\n', stderr);
   };
-  ControlledRun run = simulate_controlled(built.plant, built.initial, *built.controller, built.options);
+  ControlledRun run =
+      simulate_controlled(built.plant, built.initial, *built.controller, built.options);
   *status = run.status;
   *reason = run.reason;
 
   StateLog& log = run.log;
   log.extra["source_config"] =
       io::meta_from_toml(io::save_scenario(portable_scenario(loaded)), "scenario");
-  MetaValue& r = log.extra["run"];
-  r["duration"] = built.options.duration;
-  r["dt"] = built.options.dt;
-  r["grav_vec"] = vector_meta(built.plant.gravity());
-  r["enforce_limits"] = built.options.enforce_limits;
-  r["status"] = to_string(run.status);
-  if (run.status == RunStatus::diverged) {
-    r["diverged_at"] = run.diverged_at;
-    r["reason"] = run.reason;
-  }
-  r["limit_contacts"] = static_cast<std::int64_t>(run.limit_contacts);
-  r["ik_not_converged"] = static_cast<std::int64_t>(built.ik_health.not_converged);
-  r["ik_max_residual"] = built.ik_health.max_residual;
+  log.extra["run"] = io::to_meta(io::run_record(built, run));
   log.extra["provenance"] = provenance();
   return std::move(log);
 }
@@ -234,7 +228,8 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
 
 std::string failure_text(const ProductOutcome& p) {
   std::string text;
-  for (const std::string& f : p.failures) text += "\n  FAILED " + f;
+  for (const std::string& f : p.failures)
+    text += "\n  FAILED " + f;
   return text;
 }
 
@@ -245,7 +240,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   RunOutcome outcome;
   std::string reason;
   StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   StagingFolder staging(options.out);
   try {
@@ -277,8 +273,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   os << wall_text;
   if (p.wall.count("render")) {
     if (p.frames > 0)
-      std::snprintf(wall_text, sizeof wall_text, ", %ld frames + plots rendered in %.2f s", p.frames,
-                    p.wall.at("render"));
+      std::snprintf(wall_text, sizeof wall_text, ", %ld frames + plots rendered in %.2f s",
+                    p.frames, p.wall.at("render"));
     else
       std::snprintf(wall_text, sizeof wall_text, ", plots rendered in %.2f s", p.wall.at("render"));
     os << wall_text;
@@ -308,7 +304,8 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
                  "(no task reference, target or thresholds)\n";
-  const double load = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double load =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StagingFolder staging(out);
   ProductOptions options = products;
   options.images_dir = out;
@@ -321,17 +318,16 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   os << log_file.string() << ":";
   if (products.render)
     os << " " << p.frames << " frames, path.png and plots in "
-       << format_number(std::round(p.wall.at("render") * 1000) / 1000) << " s (" << p.render_split << ")";
-  if (products.report) os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
+       << format_number(std::round(p.wall.at("render") * 1000) / 1000) << " s (" << p.render_split
+       << ")";
+  if (products.report)
+    os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
   os << " -> " << out.string();
-  if (const MetaValue* run = log.extra.find("run"); run && run->is_table()) {
-    const MetaValue* status = run->find("status");
-    const auto* text = status ? std::get_if<std::string>(&status->value) : nullptr;
-    if (text && *text == "diverged") {
-      os << " (the run DIVERGED)";
-      outcome.status = RunStatus::diverged;
-      if (products.report) outcome.exit_code = 1;
-    }
+  if (const std::optional<io::RunRecord> run = io::read_run_record(log.extra, log_file.string());
+      run && run->diverged()) {
+    os << " (the run DIVERGED)";
+    outcome.status = RunStatus::diverged;
+    if (products.report) outcome.exit_code = 1;
   }
   if (products.report && !p.passed) {
     os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")

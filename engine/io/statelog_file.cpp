@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/run_record.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -288,23 +289,15 @@ struct Description {
   bool used{false};
 };
 
-/// gravity = [extra.run] grav_vec when it is two finite numbers, else zero.
-Eigen::Vector2d run_gravity(const MetaValue& extra) {
-  const MetaValue* run = extra.find("run");
-  const MetaValue* g = run ? run->find("grav_vec") : nullptr;
-  if (!g || !g->is_array() || g->array().size() != 2) return Eigen::Vector2d::Zero();
-  Eigen::Vector2d out;
-  for (int k = 0; k < 2; ++k) {
-    const MetaValue& e = g->array()[static_cast<std::size_t>(k)];
-    if (const auto* i = std::get_if<std::int64_t>(&e.value)) {
-      out[k] = static_cast<double>(*i);
-    } else if (const auto* d = std::get_if<double>(&e.value); d && std::isfinite(*d)) {
-      out[k] = *d;
-    } else {
-      return Eigen::Vector2d::Zero();
-    }
+/// gravity = [extra.run] grav_vec, zero when the log records none; a malformed [extra.run]
+/// fails as the rest of the metadata does.
+Eigen::Vector2d run_gravity(const MetaReader& r, const MetaValue& extra) {
+  try {
+    const std::optional<RunRecord> run = read_run_record(extra);
+    return run && run->gravity ? *run->gravity : Eigen::Vector2d::Zero();
+  } catch (const InputError& e) {
+    r.fail(e.key_path(), e.message());
   }
-  return out;
 }
 
 ArmModel read_skeleton(const MetaReader& r, const Table& skeleton, const Eigen::Vector2d& gravity,
@@ -544,7 +537,7 @@ StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string n
     const Table& t = skeleton->table();
     const bool describes_arm = skeleton->find("links") || skeleton->find("base_length");
     if (describes_arm) {
-      log.arm = read_skeleton(r, t, run_gravity(log.extra), unknown_keys);
+      log.arm = read_skeleton(r, t, run_gravity(r, log.extra), unknown_keys);
     } else {
       unknown_keys = t;
     }

@@ -1,16 +1,19 @@
 // metrics.json of real runs (reach.toml with computed torque and with MPC): the schema's key
-// order, every known_metrics() path at its dotted place agreeing with metric_value, the
-// scenario's thresholds, round trip of the text; SHA-256 against the FIPS 180-2 vectors.
+// order, every catalogued metric path at its dotted place agreeing with metric_value, the
+// scenario's thresholds, round trip of the text.
 #include "report/metrics_json.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "engine/io/scenario_file.hpp"
-#include "engine/io/metric_paths.hpp"
-#include "engine/io/scenario.hpp"
 #include "engine/base/text.hpp"
+#include "engine/io/run_record.hpp"
+#include "engine/io/scenario.hpp"
+#include "engine/io/scenario_file.hpp"
+#include "report/html_text.hpp"
 #include "report/junit.hpp"
+#include "report/metric_catalogue.hpp"
+#include "report/products.hpp"
 #include "report/sha256.hpp"
 #include "test_support.hpp"
 
@@ -35,26 +38,17 @@ Ran run_and_measure(Scenario s) {
   ControlledRun run =
       simulate_controlled(built.plant, built.initial, *built.controller, built.options);
   report::ReportContext ctx;
+  ctx.scenario = s.name;
   ctx.scenario_toml = io::save_scenario(s);
   ctx.version = "0.1.0";
   ctx.git_revision = "abc123";
   ctx.build_type = "Release";
   ctx.wall_time_s = {{"load", 0.01}, {"simulate", 0.25}};
-  report::Metrics m = report::compute_metrics(report::metrics_input(s, built, run, ctx));
+  // The CLI's path: [extra.run] on the log, the run's facts, their MetricsInput.
+  run.log.extra["run"] = io::to_meta(io::run_record(built, run));
+  const report::RunFacts facts = report::run_facts(s, built, run.log);
+  report::Metrics m = report::compute_metrics(report::metrics_input(facts, run.log, ctx));
   return Ran{std::move(s), std::move(built), std::move(run), std::move(m)};
-}
-
-/// The value at a dotted path, or nullptr when a part is missing.
-const json* at_path(const json& j, std::string_view path) {
-  const json* node = &j;
-  while (!path.empty()) {
-    const std::size_t dot = path.find('.');
-    const std::string key(path.substr(0, dot));
-    if (!node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
-  }
-  return node;
 }
 
 std::vector<std::string> keys(const json& j) {
@@ -65,17 +59,17 @@ std::vector<std::string> keys(const json& j) {
 }
 
 void check_paths_agree(const report::Metrics& m, const json& j) {
-  for (const MetricPath& path : known_metrics()) {
-    INFO(path.name);
-    const std::optional<report::MetricValue> v = report::metric_value(m, path.name);
-    const json* node = at_path(j, path.name);
+  for (const report::MetricInfo& path : report::metric_catalogue()) {
+    INFO(path.path);
+    const std::optional<report::MetricValue> v = report::metric_value(m, path.path);
+    const json* node = report::find_path(j, path.path);
     if (!v) {
-      CHECK_FALSE(report::unavailable_reason(m, path.name).empty());
+      CHECK_FALSE(report::unavailable_reason(m, path.path).empty());
       if (node != nullptr) CHECK(node->is_null());
       continue;
     }
     REQUIRE(node != nullptr);
-    if (path.kind == MetricKind::boolean) {
+    if (path.kind == report::MetricKind::boolean) {
       REQUIRE(node->is_boolean());
       CHECK(node->get<bool>() == std::get<bool>(*v));
     } else {
@@ -86,15 +80,6 @@ void check_paths_agree(const report::Metrics& m, const json& j) {
 }
 
 }  // namespace
-
-TEST_CASE("sha256_hex matches the FIPS 180-2 test vectors", "[metrics]") {
-  CHECK(report::sha256_hex("abc") ==
-        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  CHECK(report::sha256_hex("") ==
-        "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  CHECK(report::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
-        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-}
 
 TEST_CASE("metrics.json of reach.toml: schema, every metric path, thresholds", "[metrics]") {
   const Scenario s = io::load_scenario(reach_file());
@@ -145,10 +130,10 @@ TEST_CASE("metrics.json of reach.toml: schema, every metric path, thresholds", "
   CHECK(j["mpc"].is_null());
   check_paths_agree(r.metrics, j);
   // A computed-torque reach has every metric except the MPC ones.
-  for (const MetricPath& path : known_metrics())
-    if (!path.name.starts_with("mpc.")) {
-      INFO(path.name);
-      CHECK(report::metric_value(r.metrics, path.name).has_value());
+  for (const report::MetricInfo& path : report::metric_catalogue())
+    if (!path.path.starts_with("mpc.")) {
+      INFO(path.path);
+      CHECK(report::metric_value(r.metrics, path.path).has_value());
     }
 
   // The thresholds scenarios/reach.toml ships pass on its own run.
@@ -193,11 +178,11 @@ TEST_CASE("metrics.json of an MPC reach has every metric path at its place", "[m
   CHECK(j["torque"]["tau_max"] == json{0.085, 0.085});
   CHECK(j["torque"]["peak_abs"].get<double>() <= 0.085 * (1 + 1e-12));
   CHECK(j["torque"]["saturation_fraction"].get<double>() > 0);
-  for (const MetricPath& path : known_metrics()) {
-    INFO(path.name);
-    CHECK(at_path(j, path.name) != nullptr);
-    if (path.name != "endpoint.settle_time" && path.name != "endpoint.first_time_within_tolerance")
-      CHECK(report::metric_value(r.metrics, path.name).has_value());
+  for (const report::MetricInfo& path : report::metric_catalogue()) {
+    INFO(path.path);
+    CHECK(report::find_path(j, path.path) != nullptr);
+    if (path.path != "endpoint.settle_time" && path.path != "endpoint.first_time_within_tolerance")
+      CHECK(report::metric_value(r.metrics, path.path).has_value());
   }
   check_paths_agree(r.metrics, j);
 }

@@ -5,12 +5,14 @@
 #include <string>
 
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/run_record.hpp"
+#include "engine/io/scenario.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "engine/io/scenario.hpp"
 #include "report/metrics.hpp"
-#include "test_support.hpp"
+#include "report/products.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 using namespace skelarm;
 using Catch::Matchers::WithinRel;
@@ -84,7 +86,8 @@ TEST_CASE("the project's reach.toml describes the reference run plus report sett
           "[metrics]") {
   const auto ref_file = test::reference_path("examples/reach.toml");
   if (!std::filesystem::exists(ref_file)) {
-    SKELARM_SKIP("reference fixture " << ref_file.string() << " not found: conformance test skipped");
+    SKELARM_SKIP("reference fixture " << ref_file.string()
+                                      << " not found: conformance test skipped");
     return;
   }
   const Scenario reference = io::load_scenario(ref_file);
@@ -105,10 +108,13 @@ TEST_CASE("metrics of a computed-torque reach.toml run match the reference figur
   const Scenario s = io::load_scenario(test::reference_path("examples/reach.toml"));
   REQUIRE(s.controller.type == ControllerType::computed_torque);
   BuiltRun built = build_run(s);
-  const ControlledRun result =
+  ControlledRun result =
       simulate_controlled(built.plant, built.initial, *built.controller, built.options);
   REQUIRE(result.status == RunStatus::ok);
-  const report::Metrics m = report::compute_metrics(report::metrics_input(s, built, result));
+  result.log.extra["run"] = io::to_meta(io::run_record(built, result));
+  const report::RunFacts facts = report::run_facts(s, built, result.log);
+  const report::Metrics m =
+      report::compute_metrics(report::metrics_input(facts, result.log, {.scenario = s.name}));
   check_reach_figures(m, *run);
   CHECK(m.run.controller == "computed_torque");
   CHECK(m.run.task == "reaching");

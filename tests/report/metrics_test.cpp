@@ -8,9 +8,9 @@
 #include <limits>
 #include <vector>
 
-#include "engine/io/metric_paths.hpp"
 #include "engine/base/text.hpp"
 #include "engine/plan/trajectory.hpp"
+#include "report/metric_catalogue.hpp"
 #include "report/metrics_json.hpp"
 #include "test_support.hpp"
 
@@ -407,7 +407,7 @@ TEST_CASE("missing channels and malformed logs", "[metrics]") {
   CHECK_THROWS_WITH(metrics_of(no_q, arm), "compute_metrics: the log has no 'q' channel");
 }
 
-TEST_CASE("metric_value rejects paths outside known_metrics()", "[metrics]") {
+TEST_CASE("metric_value rejects paths outside the metric catalogue", "[metrics]") {
   const ArmModel arm = default_two_link_arm();
   LogBuilder b(2);
   b.log.begin_frame(0.0);

@@ -131,12 +131,7 @@ TEST_CASE("junit_xml escapes every string", "[metrics]") {
   const std::string xml =
       report::junit_xml(nasty, results, report::Divergence{1.0, nasty + "\r\n]]>"});
   CHECK(xml.find("<script>") == std::string::npos);
-  CHECK(report::xml_escape(nasty, false) == "a&lt;script&gt;&amp;&quot;&apos;b");
-  CHECK(report::xml_escape("a\tb\nc", true) == "a&#9;b&#10;c");
-  CHECK(report::xml_escape("a\tb\nc", false) == "a\tb\nc");
-  // Not XML characters (a control byte, a lone continuation byte, an overlong '/'): U+FFFD.
-  CHECK(report::xml_escape("x\x01y\x80z\xC0\xAF", false) == "x\uFFFDy\uFFFDz\uFFFD\uFFFD");
-  CHECK(report::xml_escape("°µ€😀", false) == "°µ€😀");
+  // The escaping rules themselves: tests/report/escape_test.cpp.
 
   const auto tree = parse_with_python(xml, "escape");
   if (!tree) return;

@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/io/metric_paths.hpp"
+#include "report/metric_catalogue.hpp"
 
 using namespace skelarm;
 using report::Threshold;
@@ -41,10 +41,10 @@ TEST_CASE("parse_threshold reads the command-line forms", "[metrics]") {
   CHECK(report::describe(a) == "endpoint.final_error <= 1e-04");
   CHECK(report::describe(c) == "endpoint.reached == true");
   // Every known metric parses in the form its kind takes.
-  for (const MetricPath& m : known_metrics()) {
+  for (const report::MetricInfo& m : report::metric_catalogue()) {
     const std::string text =
-        std::string(m.name) + (m.kind == MetricKind::boolean ? "==true" : "<=1");
-    CHECK(report::parse_threshold(text).metric == m.name);
+        std::string(m.path) + (m.kind == report::MetricKind::boolean ? "==true" : "<=1");
+    CHECK(report::parse_threshold(text).metric == m.path);
   }
 }
 

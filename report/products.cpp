@@ -1,0 +1,115 @@
+#include "report/products.hpp"
+
+#include "engine/control/controllers.hpp"
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/run_record.hpp"
+#include "engine/model/kinematics.hpp"
+#include "report/html.hpp"
+#include "report/junit.hpp"
+#include "report/metrics_json.hpp"
+
+namespace skelarm::report {
+
+namespace {
+
+/// p_r at every frame of `log`: the task reference, else FK of the joint reference.
+std::vector<Eigen::Vector2d> reference_path(const RunFacts& f, const BuiltRun& built,
+                                            const StateLog& log) {
+  std::vector<Eigen::Vector2d> path;
+  path.reserve(log.frames());
+  const int n = f.arm.dof();
+  Eigen::VectorXd q(n), dq(n), ddq(n);
+  for (double t : log.time()) {
+    if (f.task) {
+      path.push_back(f.task->sample(t).p);
+    } else if (built.joint_reference) {
+      built.joint_reference->sample(t, q, dq, ddq);
+      path.push_back(endpoint_position(f.arm, q));
+    }
+  }
+  return path;
+}
+
+}  // namespace
+
+RunFacts run_facts(const Scenario& s, const BuiltRun& built, const StateLog& log) {
+  RunFacts f{.arm = log.arm ? *log.arm : built.plant,
+             .task = built.task,
+             .target = active_target(s),
+             .controller = to_string(s.controller.type),
+             .task_name = to_string(s.task.type),
+             .duration = s.task.duration,
+             .dt = s.simulator.dt,
+             .thresholds = thresholds_from_scenario(s.report)};
+  if (s.task.type == TaskType::multi_target_reaching)
+    f.targets = s.task.targets;
+  else if (f.target)
+    f.targets.push_back(*f.target);
+  if (!s.controller.tau_max.empty()) {
+    const Eigen::VectorXd v = expand_gain("tau_max", s.controller.tau_max, f.arm.dof());
+    f.tau_max.assign(v.data(), v.data() + v.size());
+  }
+  // IK health is reported for every task-space reference converted by IK, with or without
+  // samples (the rule the CLI has always written to metrics.json).
+  if (f.task && s.task.conversion == Conversion::ik) f.ik = built.ik_health;
+  f.reference = reference_path(f, built, log);
+  return f;
+}
+
+RunFacts log_only_facts(const StateLog& log) {
+  RunFacts f{.arm = *log.arm,
+             .controller = log.producer,
+             .task_name = "none (the log carries no scenario)"};
+  if (const int c = log.find("q_ref"); c >= 0 && log.info(c).width == f.arm.dof()) {
+    f.reference.reserve(log.frames());
+    for (std::size_t k = 0; k < log.frames(); ++k)
+      f.reference.push_back(endpoint_position(f.arm, log.at(c, k)));
+  }
+  return f;
+}
+
+MetricsInput metrics_input(const RunFacts& facts, const StateLog& log, ReportContext context) {
+  MetricsInput in{.log = log,
+                  .arm = facts.arm,
+                  .task = facts.task.get(),
+                  .tau_max = facts.tau_max,
+                  .ik = facts.ik,
+                  .controller = facts.controller,
+                  .task_name = facts.task_name,
+                  .duration = facts.duration,
+                  .dt = facts.dt,
+                  .context = std::move(context)};
+  if (facts.target) in.target = ReachTarget{facts.target->pos, facts.target->tolerance};
+  if (const std::optional<io::RunRecord> run = io::read_run_record(log.extra);
+      run && run->diverged()) {
+    in.status = RunStatus::diverged;
+    in.reason = run->reason.value_or("");
+    in.diverged_at = run->diverged_at.value_or(0.0);
+  }
+  return in;
+}
+
+ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const ReportRequest& request,
+                           const std::filesystem::path& dir) {
+  const Metrics metrics = compute_metrics(metrics_input(facts, log, request.context));
+  const std::vector<ThresholdResult> results =
+      check_thresholds(metrics, merge_thresholds(facts.thresholds, request.overrides));
+  ReportOutcome outcome{.metrics = to_json(metrics, results),
+                        .passed = overall_passed(metrics, results)};
+  for (const ThresholdResult& r : results)
+    if (!r.passed) outcome.failures.push_back(r.message);
+
+  io::write_file_atomically(dir / "metrics.json", outcome.metrics.dump(2) + "\n", "metrics.json");
+  io::write_file_atomically(
+      dir / "junit.xml",
+      junit_xml(request.context.scenario, results, divergence(metrics), request.junit_time),
+      "junit.xml");
+  const ReportPage page{.metrics = outcome.metrics,
+                        .scenario_toml = request.context.scenario_toml,
+                        .run_dir = request.images_dir,
+                        .frame_times = request.frame_times};
+  io::write_file_atomically(dir / "report.html", report_html(page), "report.html");
+  return outcome;
+}
+
+}  // namespace skelarm::report
