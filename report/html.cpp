@@ -71,10 +71,12 @@ std::string value_td(const Json& doc, std::string_view path, std::string_view un
          esc(json_text(*v)) + "\">" + esc(readable(*v, unit)) + "</td>";
 }
 
+/// A row of a facts table: a label, a metrics.json path and the unit to show; without a unit
+/// the path is a catalogued metric and the catalogue's unit is shown.
 struct Row {
   std::string_view label;
   std::string_view path;
-  std::string_view unit;
+  std::optional<std::string_view> unit{};
 };
 
 /// A two-column table "quantity | value" over `rows`; rows whose path is absent are skipped.
@@ -82,8 +84,9 @@ std::string facts_table(const Json& doc, std::initializer_list<Row> rows) {
   std::string out = "<table class=\"kv\"><tbody>\n";
   for (const Row& r : rows) {
     if (!find_path(doc, r.path)) continue;
-    out += "<tr><th scope=\"row\">" + esc(r.label) + "</th>" + value_td(doc, r.path, r.unit) +
-           "</tr>\n";
+    const std::string_view unit = r.unit ? *r.unit : catalogued_metric(r.path).unit;
+    out +=
+        "<tr><th scope=\"row\">" + esc(r.label) + "</th>" + value_td(doc, r.path, unit) + "</tr>\n";
   }
   return out + "</tbody></table>\n";
 }
@@ -295,10 +298,10 @@ std::vector<std::string> columns_at(const Json& m, std::string_view path) {
 
 std::string joints_section(const Json& m) {
   std::string out = "<section id=\"joints\">\n<h2>Joint tracking error and effort</h2>\n";
-  out += facts_table(m, {{"RMS |e|", "joint_error.rms_norm", "rad"},
-                         {"max |e|", "joint_error.max_norm", "rad"},
-                         {"mean |e|", "joint_error.mean_norm", "rad"},
-                         {"final |e|", "joint_error.final_norm", "rad"},
+  out += facts_table(m, {{"RMS |e|", "joint_error.rms_norm"},
+                         {"max |e|", "joint_error.max_norm"},
+                         {"mean |e|", "joint_error.mean_norm"},
+                         {"final |e|", "joint_error.final_norm"},
                          {"IAE ∫|e| dt", "joint_error.iae", "rad·s"},
                          {"ISE ∫|e|² dt", "joint_error.ise", "rad²·s"},
                          {"ITAE ∫t|e| dt", "joint_error.itae", "rad·s²"}});
@@ -321,36 +324,34 @@ std::string joints_section(const Json& m) {
     out += "</tbody></table>\n";
   }
   out += "<h3>Effort</h3>\n";
-  out +=
-      facts_table(m, {{"peak |τ|", "torque.peak_abs", "N·m"},
-                      {"RMS |τ|", "torque.rms", "N·m"},
-                      {"∫|τ|² dt", "torque.integral_squared", "N²·m²·s"},
-                      {"fraction of frames at the torque bound", "torque.saturation_fraction", ""},
-                      {"torque bounds", "torque.tau_max", "N·m"}});
+  out += facts_table(m, {{"peak |τ|", "torque.peak_abs"},
+                         {"RMS |τ|", "torque.rms"},
+                         {"∫|τ|² dt", "torque.integral_squared"},
+                         {"fraction of frames at the torque bound", "torque.saturation_fraction"},
+                         {"torque bounds", "torque.tau_max", "N·m"}});
   out += "<h3>Joint limits</h3>\n";
-  out += facts_table(m, {{"contacts (entries into a limit)", "limits.contacts", ""},
-                         {"time at a limit", "limits.time_at_limit", "s"}});
+  out += facts_table(m, {{"contacts (entries into a limit)", "limits.contacts"},
+                         {"time at a limit", "limits.time_at_limit"}});
   return out + "</section>\n";
 }
 
 std::string endpoint_section(const Json& m) {
   std::string out = "<section id=\"endpoint\">\n<h2>Endpoint</h2>\n";
-  out +=
-      facts_table(m, {{"start", "endpoint.start", "m"},
-                      {"final", "endpoint.final", "m"},
-                      {"target", "endpoint.target", "m"},
-                      {"final error", "endpoint.final_error", "m"},
-                      {"tolerance", "endpoint.tolerance", "m"},
-                      {"reached", "endpoint.reached", ""},
-                      {"first time within tolerance", "endpoint.first_time_within_tolerance", "s"},
-                      {"settle time", "endpoint.settle_time", "s"},
-                      {"overshoot", "endpoint.overshoot", "m"},
-                      {"smallest error", "endpoint.min_error", "m"}});
+  out += facts_table(m, {{"start", "endpoint.start", "m"},
+                         {"final", "endpoint.final", "m"},
+                         {"target", "endpoint.target", "m"},
+                         {"final error", "endpoint.final_error"},
+                         {"tolerance", "endpoint.tolerance", "m"},
+                         {"reached", "endpoint.reached"},
+                         {"first time within tolerance", "endpoint.first_time_within_tolerance"},
+                         {"settle time", "endpoint.settle_time"},
+                         {"overshoot", "endpoint.overshoot"},
+                         {"smallest error", "endpoint.min_error", "m"}});
   out += "<h3>Tracking error p(q) − p_r</h3>\n";
-  out += facts_table(m, {{"RMS |e|", "endpoint_error.rms_norm", "m"},
-                         {"max |e|", "endpoint_error.max_norm", "m"},
-                         {"mean |e|", "endpoint_error.mean_norm", "m"},
-                         {"final |e|", "endpoint_error.final_norm", "m"},
+  out += facts_table(m, {{"RMS |e|", "endpoint_error.rms_norm"},
+                         {"max |e|", "endpoint_error.max_norm"},
+                         {"mean |e|", "endpoint_error.mean_norm"},
+                         {"final |e|", "endpoint_error.final_norm"},
                          {"IAE ∫|e| dt", "endpoint_error.iae", "m·s"},
                          {"ISE ∫|e|² dt", "endpoint_error.ise", "m²·s"},
                          {"ITAE ∫t|e| dt", "endpoint_error.itae", "m·s²"}});
@@ -384,8 +385,8 @@ std::string solver_section(const Json& m) {
   std::string out = "<section id=\"solvers\">\n<h2>Reference and solver health</h2>\n";
   out += "<h3>Inverse kinematics</h3>\n";
   out += facts_table(m, {{"IK samples", "ik.samples", ""},
-                         {"samples not converged", "ik.not_converged", ""},
-                         {"largest residual", "ik.max_residual", "m"}});
+                         {"samples not converged", "ik.not_converged"},
+                         {"largest residual", "ik.max_residual"}});
   out += "<h3>MPC</h3>\n";
   const Json* mpc = find_path(m, "mpc");
   if (!mpc || mpc->is_null()) {
@@ -394,11 +395,11 @@ std::string solver_section(const Json& m) {
   }
   out += "<div id=\"mpc\">";
   out += facts_table(m, {{"solves", "mpc.solves", ""},
-                         {"solve time mean", "mpc.solve_time_mean", "s"},
-                         {"solve time p95", "mpc.solve_time_p95", "s"},
-                         {"solve time max", "mpc.solve_time_max", "s"},
+                         {"solve time mean", "mpc.solve_time_mean"},
+                         {"solve time p95", "mpc.solve_time_p95"},
+                         {"solve time max", "mpc.solve_time_max"},
                          {"objective evaluations per solve (mean)", "mpc.evaluations_mean", ""},
-                         {"fallbacks", "mpc.fallbacks", ""},
+                         {"fallbacks", "mpc.fallbacks"},
                          {"largest constraint violation", "mpc.max_violation", ""}});
   const Json* counts = find_path(m, "mpc.status_counts");
   if (counts && counts->is_object() && !counts->empty()) {

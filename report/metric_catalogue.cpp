@@ -217,7 +217,10 @@ std::optional<MetricValue> metric_value(const Metrics& m, std::string_view path)
 namespace {
 
 std::string in_quotes(std::string_view s) {
-  return "\"" + std::string(s) + "\"";
+  std::string quoted(1, '"');  // appended, not "\"" + s: GCC 12 warns falsely (-Wrestrict)
+  quoted += s;
+  quoted += '"';
+  return quoted;
 }
 
 /// The threshold's key as the loader names it. ThresholdSpec carries no file position yet
