@@ -13,6 +13,7 @@
 #include "engine/io/metric_paths.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/scenario_file.hpp"
+#include "reach_scenario.hpp"
 #include "report/html_text.hpp"
 #include "report/products.hpp"
 
@@ -32,10 +33,8 @@ const std::set<std::string> kNotThresholdable = {
     "mpc.max_violation",
 };
 
-/// metrics.json of scenarios/reach.toml (with `edit` applied) as write_report writes it.
-json metrics_json_of_run(const std::string& name, void (*edit)(Scenario&)) {
-  Scenario s = io::load_scenario(fs::path(SKELARM_SOURCE_DIR) / "scenarios" / "reach.toml");
-  edit(s);
+/// metrics.json of scenario `s` as write_report writes it.
+json metrics_json_of_run(const std::string& name, const Scenario& s) {
   BuiltRun built = build_run(s);
   ControlledRun run =
       simulate_controlled(built.plant, built.initial, *built.controller, built.options);
@@ -54,18 +53,15 @@ json metrics_json_of_run(const std::string& name, void (*edit)(Scenario&)) {
 }
 
 const json& computed_torque_json() {
-  static const json j = metrics_json_of_run("ct", [](Scenario&) {});
+  static const json j = metrics_json_of_run(
+      "ct", io::load_scenario(fs::path(SKELARM_SOURCE_DIR) / "scenarios" / "reach.toml"));
   return j;
 }
 
 const json& mpc_json() {
-  static const json j = metrics_json_of_run("mpc", [](Scenario& s) {
-    s.controller = ControllerSpec{};
-    s.controller.type = ControllerType::mpc;
-    s.controller.tau_max = {0.085};
-    s.controller.hard_limits = true;
-    s.simulator.dt = 0.05;
-  });
+  // tau_max below the computed-torque peaks (some saturation), hard limits (a violation).
+  static const json j = metrics_json_of_run(
+      "mpc", test::reach_with("type = \"mpc\"\ntau_max = 0.085\nhard_limits = true", "0.05"));
   return j;
 }
 

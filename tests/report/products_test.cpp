@@ -11,6 +11,7 @@
 #include "engine/io/run_record.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/model/kinematics.hpp"
+#include "reach_scenario.hpp"
 #include "report/metrics_json.hpp"
 
 using namespace skelarm;
@@ -46,15 +47,15 @@ std::string read_text(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("run_facts: a torque bound counts for every controller, per joint", "[products]") {
-  Scenario s = reach();
-  s.controller.tau_max = {0.5};  // computed torque, not MPC: the bound still counts
+TEST_CASE("run_facts: the torque bound, one value for every joint", "[products]") {
+  const Scenario s = test::reach_with("type = \"mpc\"\ntau_max = 0.085", "0.05");
   const Simulated r = simulate(s);
   const report::RunFacts facts = report::run_facts(s, r.built, r.run.log);
-  CHECK(facts.tau_max == std::vector<double>{0.5, 0.5});
+  CHECK(facts.tau_max == std::vector<double>{0.085, 0.085});
   const report::Metrics m = report::compute_metrics(report::metrics_input(facts, r.run.log, {}));
-  CHECK(m.torque.tau_max == std::vector<double>{0.5, 0.5});
-  CHECK(m.torque.saturation_fraction.has_value());
+  CHECK(m.torque.tau_max == facts.tau_max);
+  REQUIRE(m.torque.saturation_fraction.has_value());
+  CHECK(*m.torque.saturation_fraction > 0);
 }
 
 TEST_CASE("run_facts: reference, targets, IK health, names of a reach", "[products]") {
