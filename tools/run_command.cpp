@@ -219,6 +219,8 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
     throw OutputError(std::string(e.what()) + " (--no-render skips the pictures)");
   } catch (const std::invalid_argument&) {
     throw;
+  } catch (const io::InputError&) {  // bad input found late, e.g. a malformed [extra.run]
+    throw;
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& e) {
@@ -300,6 +302,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   const auto start = std::chrono::steady_clock::now();
   const StateLog log = io::read_state_log(log_file);
   const LoadedScenario loaded = scenario_from_log(log, log_file, true);
+  const std::optional<io::RunRecord> run = io::read_run_record(log.extra, log_file.string());
   if (loaded.log_only && !products.quiet)
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
@@ -323,8 +326,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   if (products.report)
     os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
   os << " -> " << out.string();
-  if (const std::optional<io::RunRecord> run = io::read_run_record(log.extra, log_file.string());
-      run && run->diverged()) {
+  if (run && run->diverged()) {
     os << " (the run DIVERGED)";
     outcome.status = RunStatus::diverged;
     if (products.report) outcome.exit_code = 1;
