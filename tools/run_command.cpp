@@ -18,10 +18,11 @@
 #include "cli_values.hpp"
 #include "engine/base/text.hpp"
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/run_record.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
 #include "products.hpp"
-#include "report/thresholds.hpp"
+#include "report/metric_catalogue.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -86,13 +87,6 @@ class StagingFolder {
   bool committed_{false};
 };
 
-MetaValue vector_meta(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  MetaValue::Array a;
-  for (double x : v)
-    a.emplace_back(x);
-  return MetaValue(std::move(a));
-}
-
 MetaValue provenance() {
   MetaValue p;
   p["program"] = "skelarm";
@@ -131,16 +125,6 @@ namespace {
 
 /// The loader checks only a threshold's syntax; its metric is checked right after load,
 /// located at its value (until report::check_threshold_metrics takes this over).
-void check_threshold_metrics(const Scenario& s) {
-  for (const ThresholdSpec& th : s.report.thresholds) {
-    try {
-      (void)report::threshold_from_spec(th);
-    } catch (const std::invalid_argument& e) {
-      th.where.fail(e.what());
-    }
-  }
-}
-
 }  // namespace
 
 LoadedScenario load_for_run(const std::optional<fs::path>& file,
@@ -155,7 +139,7 @@ LoadedScenario load_for_run(const std::optional<fs::path>& file,
     l.source = "built-in reach.toml";
   }
   l.scenario = io::apply_overrides(std::move(l.scenario), overrides);
-  check_threshold_metrics(l.scenario);
+  report::check_threshold_metrics(l.scenario, l.source);
   return l;
 }
 
@@ -168,7 +152,7 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file,
   if (has_config) {
     l.source = log_file.string() + " [extra.source_config]";
     l.scenario = io::parse_scenario(io::meta_to_toml(*config), l.source, l.directory);
-    check_threshold_metrics(l.scenario);
+    report::check_threshold_metrics(l.scenario, l.source);
   } else if (allow_log_only && log.arm) {
     l.source = log_file.string();
     l.log_only = true;
@@ -225,19 +209,7 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
   StateLog& log = run.log;
   log.extra["source_config"] =
       io::meta_from_toml(io::save_scenario(portable_scenario(loaded)), "scenario");
-  MetaValue& r = log.extra["run"];
-  r["duration"] = built.options.duration;
-  r["dt"] = built.options.dt;
-  r["grav_vec"] = vector_meta(built.plant.gravity());
-  r["enforce_limits"] = built.options.enforce_limits;
-  r["status"] = to_string(run.status);
-  if (run.status == RunStatus::diverged) {
-    r["diverged_at"] = run.diverged_at;
-    r["reason"] = run.reason;
-  }
-  r["limit_contacts"] = static_cast<std::int64_t>(run.limit_contacts);
-  r["ik_not_converged"] = static_cast<std::int64_t>(built.ik_health.not_converged);
-  r["ik_max_residual"] = built.ik_health.max_residual;
+  log.extra["run"] = io::to_meta(io::run_record(built, run));
   log.extra["provenance"] = provenance();
   return std::move(log);
 }
@@ -253,6 +225,8 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
   } catch (const render::GlUnavailable& e) {
     throw OutputError(std::string(e.what()) + " (--no-render skips the pictures)");
   } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const io::InputError&) {  // bad input found late, e.g. a malformed [extra.run]
     throw;
   } catch (const Interrupted&) {
     throw;
@@ -335,6 +309,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   const auto start = std::chrono::steady_clock::now();
   const StateLog log = io::read_state_log(log_file);
   const LoadedScenario loaded = scenario_from_log(log, log_file, true);
+  const std::optional<io::RunRecord> run = io::read_run_record(log.extra, log_file.string());
   if (loaded.log_only && !products.quiet)
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
@@ -358,14 +333,10 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   if (products.report)
     os << (products.render ? ", " : " ") << "metrics.json, junit.xml, report.html";
   os << " -> " << out.string();
-  if (const MetaValue* run = log.extra.find("run"); run && run->is_table()) {
-    const MetaValue* status = run->find("status");
-    const auto* text = status ? std::get_if<std::string>(&status->value) : nullptr;
-    if (text && *text == "diverged") {
-      os << " (the run DIVERGED)";
-      outcome.status = RunStatus::diverged;
-      if (products.report) outcome.exit_code = 1;
-    }
+  if (run && run->diverged()) {
+    os << " (the run DIVERGED)";
+    outcome.status = RunStatus::diverged;
+    if (products.report) outcome.exit_code = 1;
   }
   if (products.report && !p.passed) {
     os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")

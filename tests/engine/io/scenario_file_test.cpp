@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "engine/base/units.hpp"
-#include "engine/io/metric_paths.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "scenario_test_support.hpp"
@@ -664,19 +663,6 @@ run = { diverged = false }
        "bad.toml:19:12: report.thresholds.endpoint: expected thresholds of the metrics "
        "\"endpoint.*\", got an empty table"},
   });
-}
-
-TEST_CASE("known_metrics: unique names, the boolean ones, lookup", "[io][scenario]") {
-  std::set<std::string_view> names;
-  for (const skelarm::MetricPath& m : skelarm::known_metrics()) {
-    CHECK(names.insert(m.name).second);
-    CHECK((m.kind == skelarm::MetricKind::boolean) ==
-          (m.name == "endpoint.reached" || m.name == "run.diverged"));
-  }
-  CHECK(names.size() == 26);
-  REQUIRE(skelarm::find_metric("torque.rms") != nullptr);
-  CHECK(skelarm::find_metric("torque.rms")->name == "torque.rms");
-  CHECK(skelarm::find_metric("torque") == nullptr);
 }
 
 TEST_CASE("files: load_scenario names the file, checks the recording", "[io][scenario]") {

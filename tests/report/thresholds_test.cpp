@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/io/metric_paths.hpp"
+#include "report/metric_catalogue.hpp"
 
 using namespace skelarm;
 using report::Threshold;
@@ -41,10 +41,10 @@ TEST_CASE("parse_threshold reads the command-line forms", "[metrics]") {
   CHECK(report::describe(a) == "endpoint.final_error <= 1e-04");
   CHECK(report::describe(c) == "endpoint.reached == true");
   // Every known metric parses in the form its kind takes.
-  for (const MetricPath& m : known_metrics()) {
+  for (const report::MetricInfo& m : report::metric_catalogue()) {
     const std::string text =
-        std::string(m.name) + (m.kind == MetricKind::boolean ? "==true" : "<=1");
-    CHECK(report::parse_threshold(text).metric == m.name);
+        std::string(m.path) + (m.kind == report::MetricKind::boolean ? "==true" : "<=1");
+    CHECK(report::parse_threshold(text).metric == m.path);
   }
 }
 
@@ -81,8 +81,8 @@ TEST_CASE("parse_threshold rejects bad text with a message naming it", "[metrics
 
 TEST_CASE("thresholds from the scenario and merging with the command line", "[metrics]") {
   ReportSpec spec;
-  spec.thresholds.push_back({"endpoint.final_error", 1e-3, std::nullopt});
-  spec.thresholds.push_back({"endpoint.reached", 0.0, true});
+  spec.thresholds.push_back({.metric = "endpoint.final_error", .max = 1e-3});
+  spec.thresholds.push_back({.metric = "endpoint.reached", .equals = true});
   const std::vector<Threshold> from_file = report::thresholds_from_scenario(spec);
   REQUIRE(from_file.size() == 2);
   CHECK(from_file[0] ==
