@@ -1,0 +1,262 @@
+// Tests of engine/control/reaching_controllers.cpp and reference_shaping.cpp: the torque law at one
+// state by hand, the shaped-equilibrium and adaptation dynamics, the ratio helpers, convergence on
+// the 2-link arm, retargeting, the logged channels and determinism.
+
+#include "engine/control/reaching_controllers.hpp"
+
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/control/reference_shaping.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/sim/simulate.hpp"
+
+namespace skelarm {
+namespace {
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+
+constexpr double kRoundTol = 1e-12;
+const Eigen::Vector2d kTarget(0.55, 1.21);  // reach.toml's target
+
+RobotState start_state() {
+  return {Eigen::Vector2d(34.4 * M_PI / 180.0, 57.3 * M_PI / 180.0), Eigen::Vector2d::Zero()};
+}
+
+// Endpoint and Jacobian of the 2-link default arm (lengths 1.0 and 0.8, base at the origin).
+void two_link(const Eigen::Vector2d& q, Eigen::Vector2d& p, Eigen::Matrix2d& jac) {
+  const double l1 = 1.0, l2 = 0.8, s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+  const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  p << l1 * c1 + l2 * c12, l1 * s1 + l2 * s12;
+  jac << -l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12;
+}
+
+ControlledRun reach(Controller& controller, double duration, const RobotState& from) {
+  return simulate_controlled(default_two_link_arm(), from, controller,
+                             ControlledOptions{.duration = duration, .dt = 0.002});
+}
+
+double final_error(const ControlledRun& run, const Eigen::Vector2d& target) {
+  const int tip = run.log.index("tip");
+  return (run.log.at(tip, run.log.frames() - 1) - target).norm();
+}
+
+}  // namespace
+
+TEST_CASE("reaching: the torque law at one state against a hand computation", "[reaching]") {
+  const RobotState s{Eigen::Vector2d(0.3, 0.5), Eigen::Vector2d(0.2, -0.1)};
+  Eigen::Vector2d p;
+  Eigen::Matrix2d jac;
+  two_link(s.q, p, jac);
+  const Eigen::Vector2d v = jac * s.dq;
+  Eigen::VectorXd tau(2);
+
+  VirtualSpringDamper vsd(default_two_link_arm(), kTarget,
+                          {.k_task = 120.0, .d_task = 20.0, .c_joint = 2.0});
+  vsd.control(0.0, s, tau);
+  const Eigen::Vector2d expected =
+      jac.transpose() * (120.0 * (kTarget - p) - 20.0 * v) - 2.0 * s.dq;
+  REQUIRE((tau - expected).cwiseAbs().maxCoeff() < kRoundTol);
+  REQUIRE((vsd.endpoint() - p).cwiseAbs().maxCoeff() < kRoundTol);
+
+  TimeVaryingStiffness tvs(default_two_link_arm(), kTarget,
+                           {.k0 = 100.0, .alpha = 4.0, .zeta1 = 0.2, .c_joint = 0.5});
+  tvs.reset(0.1, s);  // onset at 0.1 s: the schedule is at t − 0.1 = 0.3 s
+  tvs.control(0.4, s, tau);
+  const double at = 4.0 * 0.3;
+  const double k = 100.0 * (1.0 - (1.0 + at + at * at / 2.0) * std::exp(-at));
+  REQUIRE_THAT(time_varying_stiffness(0.3, 100.0, 4.0), WithinAbs(k, kRoundTol));
+  const Eigen::Vector2d expected_tvs =
+      jac.transpose() * (k * (kTarget - p) - 0.2 * 100.0 * v) - 0.5 * s.dq;
+  REQUIRE((tau - expected_tvs).cwiseAbs().maxCoeff() < kRoundTol);
+  REQUIRE(time_varying_stiffness(0.0, 100.0, 4.0) == 0.0);
+  REQUIRE_THAT(time_varying_stiffness(50.0, 100.0, 4.0), WithinAbs(100.0, 1e-9));
+}
+
+TEST_CASE("reaching: the shaped equilibrium is two forward-Euler lags seeded at the endpoint",
+          "[reaching]") {
+  const RobotState s = start_state();
+  const Eigen::Vector2d p0 = endpoint_position(default_two_link_arm(), s.q);
+  const double dt = 0.002, t1 = 0.1, t2 = 0.3, r = 0.4;
+  OnlineShaping shaper(default_two_link_arm(), kTarget, {.r = r, .t1 = t1, .t2 = t2},
+                       {.dt = dt, .steps = 50});
+  shaper.reset(0.0, s);
+  REQUIRE(shaper.equilibrium() == p0);
+  // Arm held still: u = r p* + (1 − r) p0 is constant; iterate the recursion by hand.
+  const Eigen::Vector2d u = r * kTarget + (1 - r) * p0;
+  Eigen::Vector2d x1 = p0, x2 = p0;
+  for (int k = 0; k < 50; ++k) {
+    shaper.update(k * dt, s);
+    x1 += dt / t1 * (u - x1);
+    x2 += dt / t2 * (x1 - x2);
+    REQUIRE((shaper.equilibrium() - x2).cwiseAbs().maxCoeff() < kRoundTol);
+  }
+  // The step-51 call is the final frame: the reference implementation does not advance there.
+  shaper.update(50 * dt, s);
+  REQUIRE(shaper.equilibrium() == x2);
+  // Without a step count every call advances, and the lag converges to u.
+  OnlineShaping free_running(default_two_link_arm(), kTarget, {.r = r}, {.dt = dt});
+  free_running.reset(0.0, s);
+  for (int k = 0; k < 20000; ++k)
+    free_running.update(k * dt, s);
+  REQUIRE((free_running.equilibrium() - u).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("reaching: shaping-ratio helpers at the ends of their ranges", "[reaching]") {
+  REQUIRE_THAT(shaping_ratio(1.0, 0.01), WithinAbs(0.1, kRoundTol));  // √a at the start
+  REQUIRE(shaping_ratio(0.0, 0.01) == 1.0);                           // clamped at the target
+  REQUIRE(shaping_ratio(2.0, 0.01) < shaping_ratio(1.0, 0.01));       // pushed away: gentler
+  REQUIRE_THAT(adaptive_shaping_ratio(0.3, 0.3, 0.01), WithinAbs(0.01, kRoundTol));
+  REQUIRE(adaptive_shaping_ratio(0.0, 0.3, 0.01) == 1.0);
+  REQUIRE_THAT(adaptive_shaping_ratio(0.15, 0.3, 0.01), WithinAbs(1 - 0.99 * 0.5, kRoundTol));
+  REQUIRE(adaptive_shaping_ratio(0.5, 0.3, 0.01) == 0.01);  // clamped below
+  REQUIRE(adaptive_shaping_ratio(0.1, 0.0, 0.01) == 1.0);   // guarded denominator
+}
+
+TEST_CASE("reaching: slow adaptation drifts p_a to the endpoint, rapid adaptation resets it",
+          "[reaching]") {
+  const double dt = 0.002, t_adapt = 0.5;
+  const RobotState s = start_state();
+  const Eigen::Vector2d p0 = endpoint_position(default_two_link_arm(), s.q);
+  AdaptiveShaping adaptive(default_two_link_arm(), kTarget, {.t_adapt = t_adapt}, {.dt = dt});
+  adaptive.reset(0.0, s);
+  // Move the arm a little towards the target (inside the reaching region) and hold it there.
+  RobotState moved = s;
+  moved.q[1] += 0.05;
+  const Eigen::Vector2d p = endpoint_position(default_two_link_arm(), moved.q);
+  REQUIRE((kTarget - p).norm() < (kTarget - p0).norm());
+  Eigen::Vector2d pa = p0;
+  for (int k = 0; k < 100; ++k) {
+    adaptive.update(k * dt, moved);
+    pa += dt / t_adapt * (p - pa);
+    REQUIRE((adaptive.apparent_initial() - pa).cwiseAbs().maxCoeff() < kRoundTol);
+  }
+  // A displacement beyond the reaching region restarts p_a at the endpoint.
+  RobotState pushed = s;
+  pushed.q[1] -= 0.4;
+  const Eigen::Vector2d far = endpoint_position(default_two_link_arm(), pushed.q);
+  REQUIRE((kTarget - far).norm() > (kTarget - adaptive.apparent_initial()).norm());
+  adaptive.update(100 * dt, pushed);
+  REQUIRE((adaptive.apparent_initial() - far).cwiseAbs().maxCoeff() < kRoundTol);
+}
+
+TEST_CASE("reaching: every controller brings the 2-link endpoint to the target", "[reaching]") {
+  const double duration = 5.0;
+  const ReachingTiming timing{.dt = 0.002, .steps = 2500};
+  std::vector<std::unique_ptr<EndpointController>> controllers;
+  controllers.push_back(std::make_unique<VirtualSpringDamper>(default_two_link_arm(), kTarget,
+                                                              VirtualSpringDamperSettings{}));
+  controllers.push_back(std::make_unique<TimeVaryingStiffness>(default_two_link_arm(), kTarget,
+                                                               TimeVaryingStiffnessSettings{}));
+  controllers.push_back(std::make_unique<OnlineShaping>(default_two_link_arm(), kTarget,
+                                                        OnlineShapingSettings{}, timing));
+  controllers.push_back(std::make_unique<PositionDependentShaping>(
+      default_two_link_arm(), kTarget, PositionDependentShapingSettings{}, timing));
+  controllers.push_back(std::make_unique<AdaptiveShaping>(default_two_link_arm(), kTarget,
+                                                          AdaptiveShapingSettings{}, timing));
+  for (const auto& c : controllers) {
+    INFO(c->name());
+    const ControlledRun run = reach(*c, duration, start_state());
+    REQUIRE(run.status == RunStatus::ok);
+    REQUIRE(run.log.frames() == 2501);
+    const double start_error =
+        (endpoint_position(default_two_link_arm(), start_state().q) - kTarget).norm();
+    REQUIRE(start_error > 0.2);
+    REQUIRE(final_error(run, kTarget) < 0.02);  // the scenario's tolerance
+  }
+}
+
+TEST_CASE("reaching: retargeting drives the endpoint to the new target", "[reaching]") {
+  const Eigen::Vector2d second(0.9, 0.9);
+  for (int kind = 0; kind < 2; ++kind) {
+    std::unique_ptr<EndpointController> c;
+    if (kind == 0)
+      c = std::make_unique<VirtualSpringDamper>(default_two_link_arm(), kTarget,
+                                                VirtualSpringDamperSettings{});
+    else
+      c = std::make_unique<PositionDependentShaping>(default_two_link_arm(), kTarget,
+                                                     PositionDependentShapingSettings{},
+                                                     ReachingTiming{.dt = 0.002});
+    INFO(c->name());
+    const ControlledRun first = reach(*c, 5.0, start_state());
+    REQUIRE(final_error(first, kTarget) < 0.02);
+    const std::size_t last = first.log.frames() - 1;
+    const RobotState here{first.log.at(first.log.index("q"), last),
+                          first.log.at(first.log.index("dq"), last)};
+    const Eigen::Vector2d before = c->equilibrium();
+    c->set_target(second);
+    REQUIRE(c->target() == second);
+    // A fixed equilibrium jumps to the new target; a shaped one stays continuous.
+    REQUIRE(c->equilibrium() == (kind == 0 ? second : before));
+    // A second run from where the first ended (reset keeps the target: shapers restart at p).
+    const ControlledRun then = reach(*c, 5.0, here);
+    CAPTURE(final_error(then, second));
+    REQUIRE(final_error(then, second) < 0.02);
+  }
+  VirtualSpringDamper vsd(default_two_link_arm(), kTarget, {});
+  REQUIRE_THROWS_WITH(vsd.set_target(Eigen::Vector2d(NAN, 0.0)), Contains("must be finite"));
+}
+
+TEST_CASE("reaching: logged channels, names and shapes as the reference implementation",
+          "[reaching]") {
+  const ReachingTiming timing{.dt = 0.002, .steps = 250};
+  TimeVaryingStiffness tvs(default_two_link_arm(), kTarget, {});
+  AdaptiveShaping adaptive(default_two_link_arm(), kTarget, {}, timing);
+  const ControlledRun a = reach(tvs, 0.5, start_state());
+  const ControlledRun b = reach(adaptive, 0.5, start_state());
+  REQUIRE(a.log.info(a.log.index("endpoint")).width == 2);
+  REQUIRE(a.log.info(a.log.index("equilibrium")).width == 2);
+  REQUIRE(a.log.info(a.log.index("stiffness")).width == 0);
+  REQUIRE(b.log.info(b.log.index("apparent_initial")).width == 2);
+  REQUIRE(a.log.index("endpoint") == 3);  // after q, dq, tau as in the reference logs
+  REQUIRE(b.log.index("apparent_initial") == 5);
+  REQUIRE(a.log.producer == "TimeVaryingStiffness");
+  REQUIRE(b.log.producer == "AdaptiveReferenceShaping");
+  // Logged endpoint = the tip; stiffness at frame k = k(t_k); equilibrium = target.
+  for (std::size_t k = 0; k < a.log.frames(); k += 50) {
+    REQUIRE(a.log.at(a.log.index("endpoint"), k) == a.log.at(a.log.index("tip"), k));
+    REQUIRE_THAT(a.log.at(a.log.index("stiffness"), k)[0],
+                 WithinAbs(time_varying_stiffness(a.log.time()[k], 150.0, 6.0), kRoundTol));
+    REQUIRE(a.log.at(a.log.index("equilibrium"), k) == kTarget);
+  }
+  // The shaped equilibrium moved at frame 0 already, and not at the final frame.
+  const int eq = b.log.index("equilibrium");
+  const std::size_t n = b.log.frames();
+  REQUIRE(b.log.at(eq, 0) != b.log.at(b.log.index("tip"), 0));
+  REQUIRE(b.log.at(eq, n - 1) == b.log.at(eq, n - 2));
+  REQUIRE(b.log.at(eq, n - 2) != b.log.at(eq, n - 3));
+}
+
+TEST_CASE("reaching: runs are deterministic", "[reaching]") {
+  AdaptiveShaping first(default_two_link_arm(), kTarget, {}, {.dt = 0.002, .steps = 500});
+  AdaptiveShaping second(default_two_link_arm(), kTarget, {}, {.dt = 0.002, .steps = 500});
+  const ControlledRun a = reach(first, 1.0, start_state());
+  const ControlledRun b = reach(second, 1.0, start_state());
+  const ControlledRun again = reach(first, 1.0, start_state());  // reset restores the state
+  REQUIRE(a.log == b.log);
+  REQUIRE(a.log == again.log);
+}
+
+TEST_CASE("reaching: settings out of range are refused naming the key", "[reaching]") {
+  const ArmModel arm = default_two_link_arm();
+  REQUIRE_THROWS_WITH(VirtualSpringDamper(arm, kTarget, {.k_task = -1.0}),
+                      Contains("virtual_spring_damper: k_task must be finite and >= 0, got -1"));
+  REQUIRE_THROWS_WITH(TimeVaryingStiffness(arm, kTarget, {.zeta1 = NAN}), Contains("zeta1"));
+  REQUIRE_THROWS_WITH(OnlineShaping(arm, kTarget, {.r = 0.0}, {}), Contains("r must be in (0, 1]"));
+  REQUIRE_THROWS_WITH(OnlineShaping(arm, kTarget, {.t1 = 0.0}, {}), Contains("t1 must be"));
+  REQUIRE_THROWS_WITH(OnlineShaping(arm, kTarget, {}, {.dt = 0.0}), Contains("dt must be"));
+  REQUIRE_THROWS_WITH(PositionDependentShaping(arm, kTarget, {.a = 0.0}, {}),
+                      Contains("position_dependent_shaping: a must be finite and > 0"));
+  REQUIRE_THROWS_WITH(AdaptiveShaping(arm, kTarget, {.epsilon = 1.0}, {}),
+                      Contains("epsilon must be in (0, 1)"));
+  REQUIRE_THROWS_WITH(AdaptiveShaping(arm, kTarget, {.t_adapt = -2.0}, {}), Contains("t_adapt"));
+  REQUIRE_THROWS_WITH(VirtualSpringDamper(arm, Eigen::Vector2d(INFINITY, 0), {}),
+                      Contains("target must be finite"));
+}
+
+}  // namespace skelarm
