@@ -33,6 +33,7 @@ EndpointController::EndpointController(ArmModel model, const Eigen::Vector2d& ta
     : model_(std::move(model)),
       kin_(model_),
       jacobian_(Eigen::Matrix2Xd::Zero(2, model_.dof())),
+      kinematics_q_(Eigen::VectorXd::Zero(model_.dof())),
       target_(target),
       equilibrium_(target),
       damping_(damping),
@@ -46,15 +47,22 @@ void EndpointController::set_target(const Eigen::Vector2d& target) {
   retarget();
 }
 
-Eigen::Vector2d EndpointController::endpoint_of(const RobotState& state) {
+void EndpointController::kinematics_at(const RobotState& state) {
+  if (kinematics_valid_ && state.q == kinematics_q_) return;
   forward_kinematics(model_, kin_, state.q);
+  endpoint_jacobian(kin_, jacobian_);
+  kinematics_q_ = state.q;
+  kinematics_valid_ = true;
+}
+
+Eigen::Vector2d EndpointController::endpoint_of(const RobotState& state) {
+  kinematics_at(state);
   return kin_.endpoint();
 }
 
 void EndpointController::control(double t, const RobotState& state,
                                  Eigen::Ref<Eigen::VectorXd> tau) {
-  forward_kinematics(model_, kin_, state.q);
-  endpoint_jacobian(kin_, jacobian_);
+  kinematics_at(state);
   endpoint_ = kin_.endpoint();
   // F = K (p_eq − p) − D J q̇;  τ = Jᵀ F − c q̇
   const Eigen::Vector2d velocity = jacobian_ * state.dq;

@@ -37,8 +37,10 @@ void two_link(const Eigen::Vector2d& q, Eigen::Vector2d& p, Eigen::Matrix2d& jac
 }
 
 ControlledRun reach(Controller& controller, double duration, const RobotState& from) {
-  return simulate_controlled(default_two_link_arm(), from, controller,
-                             ControlledOptions{.duration = duration, .dt = 0.002});
+  ControlledOptions options;
+  options.duration = duration;
+  options.dt = 0.002;
+  return simulate_controlled(default_two_link_arm(), from, controller, options);
 }
 
 double final_error(const ControlledRun& run, const Eigen::Vector2d& target) {
