@@ -262,3 +262,110 @@ TEST_CASE("reaching: settings out of range are refused naming the key", "[reachi
 }
 
 }  // namespace skelarm
+
+namespace skelarm {
+namespace {
+
+// The 4-DoF arm of reference/reaching/reach4__*.toml (lengths, masses, inertias, COMs, limits °).
+ArmModel reference_four_link_arm() {
+  const double table[4][6] = {{0.1, 0.5, 0.005, 0.05, -20, 30},
+                              {0.25, 1.0, 0.01, 0.1, 0, 120},
+                              {0.25, 1.0, 0.007, 0.1, 0, 150},
+                              {0.15, 0.5, 0.003, 0.05, -20, 90}};
+  std::vector<Link> links;
+  for (const auto& r : table)
+    links.push_back(Link{.length = r[0],
+                         .mass = r[1],
+                         .inertia = r[2],
+                         .com = Eigen::Vector2d(r[3], 0.0),
+                         .q_min = r[4] * M_PI / 180.0,
+                         .q_max = r[5] * M_PI / 180.0});
+  return ArmModel(0.05, links);
+}
+
+// Values of the reference logs (reference/reaching/NAME.sklog.npz) at the middle frame and the
+// last frame; the whole logs agree to 2e-12 (issue13-findings.md). The io-level test of every
+// frame and channel comes with the scenario wiring.
+struct LoggedFrames {
+  const char* name;
+  std::vector<double> tau_mid, equilibrium_mid, q_end;
+};
+
+void require_matches(Controller& c, const ArmModel& arm, const RobotState& start, double duration,
+                     const LoggedFrames& ref) {
+  INFO(ref.name);
+  ControlledOptions options;
+  options.duration = duration;
+  options.dt = 0.002;
+  const ControlledRun run = simulate_controlled(arm, start, c, options);
+  const std::size_t last = run.log.frames() - 1, mid = last / 2;
+  REQUIRE(last == static_cast<std::size_t>(std::lround(duration / 0.002)));
+  auto near = [](const Eigen::VectorXd& got, const std::vector<double>& want) {
+    for (std::size_t j = 0; j < want.size(); ++j)
+      REQUIRE_THAT(got[Eigen::Index(j)], WithinAbs(want[j], 1e-9));
+  };
+  near(run.log.at(run.log.index("tau"), mid), ref.tau_mid);
+  near(run.log.at(run.log.index("equilibrium"), mid), ref.equilibrium_mid);
+  near(run.log.at(run.log.index("q"), last), ref.q_end);
+}
+
+}  // namespace
+
+TEST_CASE("reaching: the reference implementation's runs, sampled frames to 1e-9", "[reaching]") {
+  const ArmModel arm4 = reference_four_link_arm();
+  const RobotState start4{Eigen::Vector4d::Constant(15.0 * M_PI / 180.0), Eigen::Vector4d::Zero()};
+  const Eigen::Vector2d target4(0.0, 0.4);
+  const ReachingTiming timing{.dt = 0.002, .steps = 2500};
+  VirtualSpringDamper vsd(arm4, target4, {});
+  require_matches(
+      vsd, arm4, start4, 5.0,
+      {"reach4__virtual_spring_damper",
+       {0.01049084043268023, 0.0081460499535442599, 0.0018580988479914378, -2.9855329160101808e-05},
+       {0, 0.40000000000000002},
+       {0.46714571749791839, 0.17124763379875155, 2.0441220852353408, -0.2284325114948226}});
+  TimeVaryingStiffness tvs(arm4, target4, {});
+  require_matches(
+      tvs, arm4, start4, 5.0,
+      {"reach4__time_varying_stiffness",
+       {-0.82682192753982875, -0.91011422047684654, -0.98122764273540497, -0.38719036107815685},
+       {0, 0.40000000000000002},
+       {0.27237492867644947, 0.42800431594507532, 1.812439236128526, 0.18126082013073039}});
+  OnlineShaping online(arm4, target4, {}, timing);
+  require_matches(
+      online, arm4, start4, 5.0,
+      {"reach4__online_shaping",
+       {0.028646707079672803, 0.017443860795552366, -0.012766115386456868, -0.001211160193672952},
+       {0.041146651065927124, 0.40386637364373018},
+       {0.45545466573605681, 0.17615015740185466, 2.0379090459557205, -0.2104498057623706}});
+  PositionDependentShaping position(arm4, target4, {}, timing);
+  require_matches(
+      position, arm4, start4, 5.0,
+      {"reach4__position_dependent_shaping",
+       {-0.045568693885112109, -0.041425506952673476, -0.025115448736733631,
+        -0.0023423160756670886},
+       {0.10058505071217499, 0.40918578474059042},
+       {0.49004933504481807, 0.12620271171377825, 1.9683283536098846, 0.027974577209820387}});
+  AdaptiveShaping adaptive(arm4, target4, {}, timing);
+  require_matches(
+      adaptive, arm4, start4, 5.0,
+      {"reach4__adaptive_shaping",
+       {0.05303353102752574, 0.045281093864032201, 0.023941707545594861, 0.0030564452891792102},
+       {0.48148545320733888, 0.44519371936900404},
+       {0.43019129750095231, 0.21318263446694569, 1.6534196144181355, 0.68353989352405753}});
+  VirtualSpringDamper vsd2(default_two_link_arm(), kTarget,
+                           {.k_task = 120.0, .d_task = 20.0, .c_joint = 2.0});
+  require_matches(vsd2, default_two_link_arm(), start_state(), 2.0,
+                  {"reach2__virtual_spring_damper__c_joint-2",
+                   {0.017390610494756879, -0.010768466133930534},
+                   {0.55000000000000004, 1.21},
+                   {0.50066421531160177, 1.4915673128427565}});
+  TimeVaryingStiffness tvs2(default_two_link_arm(), kTarget,
+                            {.k0 = 100.0, .alpha = 4.0, .zeta1 = 0.2});
+  require_matches(tvs2, default_two_link_arm(), start_state(), 2.0,
+                  {"reach2__time_varying_stiffness__k0-100",
+                   {0.093993348738040272, -0.14349064607961151},
+                   {0.55000000000000004, 1.21},
+                   {0.50065951096961181, 1.491073303272314}});
+}
+
+}  // namespace skelarm
