@@ -226,7 +226,8 @@ namespace {
 
 std::vector<std::string_view> catalogue_paths() {
   std::vector<std::string_view> paths;
-  for (const MetricInfo& m : metric_catalogue()) paths.push_back(m.path);
+  for (const MetricInfo& m : metric_catalogue())
+    paths.push_back(m.path);
   return paths;
 }
 
@@ -246,8 +247,8 @@ void check_threshold_metrics(const Scenario& s, const std::string& file) {
     const bool boolean_bound = t.equals.has_value();
     if (info->kind == MetricKind::boolean && !boolean_bound)
       fail_at(t, file,
-              "expected true or false (" + io::in_quotes(t.metric) +
-                  " is a boolean metric), got " + format_number(t.max));
+              "expected true or false (" + io::in_quotes(t.metric) + " is a boolean metric), got " +
+                  format_number(t.max));
     if (is_numeric(info->kind) && boolean_bound)
       fail_at(t, file,
               "expected a number (the largest allowed value of " + io::in_quotes(t.metric) +

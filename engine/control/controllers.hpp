@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "engine/model/arm_model.hpp"
 #include "engine/control/controller.hpp"
+#include "engine/model/arm_model.hpp"
 #include "engine/model/dynamics.hpp"
 #include "engine/plan/reference.hpp"
 

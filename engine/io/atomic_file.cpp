@@ -53,9 +53,10 @@ void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> b
 }
 
 void write_file_atomically(const fs::path& path, std::string_view text, std::string_view what) {
-  write_file_atomically(
-      path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
-      what);
+  write_file_atomically(path,
+                        std::span<const std::uint8_t>(
+                            reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+                        what);
 }
 
 }  // namespace skelarm::io

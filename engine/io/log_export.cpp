@@ -20,7 +20,8 @@ std::string column_name(const ChannelInfo& c, int j) {
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  for (char c : s)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
 
@@ -28,11 +29,21 @@ std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           static const char* hex = "0123456789abcdef";
@@ -61,12 +72,14 @@ struct JsonNumbers {
 void export_csv(const StateLog& log, std::ostream& out) {
   out << "time";
   for (const ChannelInfo& c : log.channels())
-    for (int j = 0; j < std::max(c.width, 1); ++j) out << ',' << csv_field(column_name(c, j));
+    for (int j = 0; j < std::max(c.width, 1); ++j)
+      out << ',' << csv_field(column_name(c, j));
   out << '\n';
   for (std::size_t k = 0; k < log.frames(); ++k) {
     out << format_number(log.time()[k]);
     for (int c = 0; c < static_cast<int>(log.channels().size()); ++c)
-      for (double v : log.at(c, k)) out << ',' << format_number(v);
+      for (double v : log.at(c, k))
+        out << ',' << format_number(v);
     out << '\n';
   }
 }
@@ -74,14 +87,15 @@ void export_csv(const StateLog& log, std::ostream& out) {
 void export_json(const StateLog& log, std::ostream& out) {
   JsonNumbers num;
   out << "{\n  \"schema_version\": 1,\n  \"producer\": " << json_string(log.producer)
-      << ",\n  \"created_at\": " << json_string(log.created_at) << ",\n  \"frames\": "
-      << log.frames() << ",\n  \"time\": [";
-  for (std::size_t k = 0; k < log.frames(); ++k) out << (k ? ", " : "") << num(log.time()[k]);
+      << ",\n  \"created_at\": " << json_string(log.created_at)
+      << ",\n  \"frames\": " << log.frames() << ",\n  \"time\": [";
+  for (std::size_t k = 0; k < log.frames(); ++k)
+    out << (k ? ", " : "") << num(log.time()[k]);
   out << "],\n  \"channels\": {";
   for (int c = 0; c < static_cast<int>(log.channels().size()); ++c) {
     const ChannelInfo& info = log.info(c);
-    out << (c ? "," : "") << "\n    " << json_string(info.name) << ": {\"unit\": "
-        << json_string(info.unit) << ", \"label\": " << json_string(info.label)
+    out << (c ? "," : "") << "\n    " << json_string(info.name)
+        << ": {\"unit\": " << json_string(info.unit) << ", \"label\": " << json_string(info.label)
         << ", \"columns\": [";
     for (int j = 0; j < std::max(info.width, 1); ++j)
       out << (j ? ", " : "") << json_string(column_name(info, j));
@@ -94,7 +108,8 @@ void export_json(const StateLog& log, std::ostream& out) {
         continue;
       }
       out << '[';
-      for (Eigen::Index j = 0; j < row.size(); ++j) out << (j ? ", " : "") << num(row[j]);
+      for (Eigen::Index j = 0; j < row.size(); ++j)
+        out << (j ? ", " : "") << num(row[j]);
       out << ']';
     }
     out << "]}";

@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/model/arm_model.hpp"
-#include "engine/io/input_error.hpp"
 #include "engine/base/units.hpp"
+#include "engine/io/input_error.hpp"
+#include "engine/model/arm_model.hpp"
 
 namespace skelarm::io {
 

@@ -73,10 +73,11 @@ CurveParams default_curve_params(CurveType type) {
 }
 
 std::string to_string(const CurveParams& params) {
-  return std::string(to_string(params.type)) + "{center (" + format_number(params.center.x()) + ", " +
-         format_number(params.center.y()) + "), radius " + format_number(params.radius) + ", a " + format_number(params.a) +
-         ", b " + format_number(params.b) + ", phase " + format_number(params.phase) + ", k " + format_number(params.k) +
-         ", period " + format_number(params.period) + "}";
+  return std::string(to_string(params.type)) + "{center (" + format_number(params.center.x()) +
+         ", " + format_number(params.center.y()) + "), radius " + format_number(params.radius) +
+         ", a " + format_number(params.a) + ", b " + format_number(params.b) + ", phase " +
+         format_number(params.phase) + ", k " + format_number(params.k) + ", period " +
+         format_number(params.period) + "}";
 }
 
 PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
@@ -86,8 +87,9 @@ PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
                                 std::to_string(static_cast<int>(params_.type)));
   require_positive(params_, "period", params_.period);
   if (!params_.center.allFinite())
-    throw std::invalid_argument(who + ": center must be finite, got (" + format_number(params_.center.x()) +
-                                ", " + format_number(params_.center.y()) + ")");
+    throw std::invalid_argument(who + ": center must be finite, got (" +
+                                format_number(params_.center.x()) + ", " +
+                                format_number(params_.center.y()) + ")");
   switch (params_.type) {
     case CurveType::circle:
       require_positive(params_, "radius", params_.radius);
@@ -106,12 +108,14 @@ PeriodicCurve::PeriodicCurve(const CurveParams& params) : params_(params) {
     case CurveType::rose:
       require_positive(params_, "a", params_.a);
       if (!(std::isfinite(params_.k) && params_.k >= 1 && std::floor(params_.k) == params_.k))
-        throw std::invalid_argument(who + ": k must be a positive integer, got " + format_number(params_.k));
+        throw std::invalid_argument(who + ": k must be a positive integer, got " +
+                                    format_number(params_.k));
       break;
   }
   if ((params_.type == CurveType::circle || params_.type == CurveType::ellipse) &&
       !std::isfinite(params_.phase))
-    throw std::invalid_argument(who + ": phase must be finite, got " + format_number(params_.phase));
+    throw std::invalid_argument(who + ": phase must be finite, got " +
+                                format_number(params_.phase));
   omega_ = 2.0 * std::numbers::pi / params_.period;
 }
 

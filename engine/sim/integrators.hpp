@@ -20,7 +20,8 @@ struct RobotState {
 
 /// Scratch of one integration step (sized once).
 struct StepWorkspace {
-  explicit StepWorkspace(const ArmModel& model) : dyn(model), ddq(Eigen::VectorXd::Zero(model.dof())) {}
+  explicit StepWorkspace(const ArmModel& model)
+      : dyn(model), ddq(Eigen::VectorXd::Zero(model.dof())) {}
   Workspace dyn;
   Eigen::VectorXd ddq;
 };
@@ -40,9 +41,9 @@ int apply_joint_stops(const ArmModel& model, RobotState& state);
 using TorqueFunction = std::function<Eigen::VectorXd(double t, const RobotState& state)>;
 
 struct AdaptiveOptions {
-  double dt{0.01};     ///< output interval (s)
-  double rtol{1e-6};   ///< relative tolerance of the error control
-  double atol{1e-8};   ///< absolute tolerance of the error control
+  double dt{0.01};    ///< output interval (s)
+  double rtol{1e-6};  ///< relative tolerance of the error control
+  double atol{1e-8};  ///< absolute tolerance of the error control
 };
 
 /// Result of simulate_robot: the state at every output time.
@@ -56,6 +57,6 @@ struct SimulationResult {
 /// Dormand–Prince 5(4) (dense output), sampling every `options.dt`. Throws std::invalid_argument
 /// for a non-positive duration/dt or wrong state size, std::domain_error on a singular mass matrix.
 SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial, double duration,
-                           const TorqueFunction& torque, const AdaptiveOptions& options = {});
+                                const TorqueFunction& torque, const AdaptiveOptions& options = {});
 
 }  // namespace skelarm

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/model/arm_model.hpp"
 #include "engine/control/controller.hpp"
+#include "engine/model/arm_model.hpp"
 #include "engine/sim/integrators.hpp"
 #include "engine/sim/state_log.hpp"
 
@@ -23,9 +23,9 @@ struct Disturbance {
 
 /// Settings of simulate_controlled. Gravity is the plant model's.
 struct ControlledOptions {
-  double duration{2.0};        ///< simulated time (s), > 0
-  double dt{0.002};            ///< control and integration step (s), > 0
-  bool enforce_limits{true};   ///< joint limits are hard stops (clamp angle, zero velocity)
+  double duration{2.0};       ///< simulated time (s), > 0
+  double dt{0.002};           ///< control and integration step (s), > 0
+  bool enforce_limits{true};  ///< joint limits are hard stops (clamp angle, zero velocity)
   std::vector<Disturbance> disturbances;
   /// Called about every 1 % of the steps with (steps done, steps in all); may throw to abort.
   std::function<void(long, long)> progress;
@@ -38,9 +38,9 @@ const char* to_string(RunStatus status);
 struct ControlledRun {
   StateLog log;
   RunStatus status{RunStatus::ok};
-  double diverged_at{0.0};   ///< time of the first non-finite state or torque (s)
-  std::string reason;        ///< why the run diverged; empty when ok
-  int limit_contacts{0};     ///< steps in which a hard stop clamped at least one joint
+  double diverged_at{0.0};  ///< time of the first non-finite state or torque (s)
+  std::string reason;       ///< why the run diverged; empty when ok
+  int limit_contacts{0};    ///< steps in which a hard stop clamped at least one joint
 };
 
 /// Run `controller` against `plant` from `initial`: reset, then per step update → control →

@@ -3,8 +3,8 @@
 
 #include <numbers>
 
-#include "engine/plan/conversion.hpp"
 #include "engine/model/kinematics.hpp"
+#include "engine/plan/conversion.hpp"
 #include "engine/plan/trajectory.hpp"
 
 namespace {

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "engine/control/controllers.hpp"
-#include "engine/plan/conversion.hpp"
 #include "engine/control/mpc.hpp"
-#include "engine/sim/simulate.hpp"
+#include "engine/plan/conversion.hpp"
 #include "engine/plan/trajectory.hpp"
+#include "engine/sim/simulate.hpp"
 
 using namespace skelarm;
 
@@ -57,7 +57,8 @@ void BM_MpcReach(benchmark::State& state) {
     JointSpaceMPC mpc(reach.arm, reach.reference, m);
     ControlledRun run = simulate_controlled(reach.arm, reach.start, mpc, o);
     const int ch = run.log.index("mpc_solve_time");
-    for (std::size_t k = 0; k < run.log.frames(); ++k) solve_times.push_back(run.log.at(ch, k)[0]);
+    for (std::size_t k = 0; k < run.log.frames(); ++k)
+      solve_times.push_back(run.log.at(ch, k)[0]);
   }
   std::nth_element(solve_times.begin(), solve_times.begin() + solve_times.size() / 2,
                    solve_times.end());

@@ -38,10 +38,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "engine/model/arm_model.hpp"
 #include "engine/io/log_export.hpp"
 #include "engine/io/npy.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "engine/model/arm_model.hpp"
 #include "engine/sim/meta.hpp"
 #include "engine/sim/state_log.hpp"
 

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "html_fixture.hpp"
 #include "render/png.hpp"
 #include "report/batch.hpp"
 #include "report/html.hpp"
-#include "html_fixture.hpp"
 #include "report/html_text.hpp"
 #include "support/skip.hpp"
 

@@ -138,8 +138,7 @@ TEST_CASE("the catalogue: unique paths, the boolean ones, lookup", "[catalogue]"
 TEST_CASE("a threshold on an unknown metric is located at its value in the file", "[catalogue]") {
   std::ifstream in(fs::path(SKELARM_SOURCE_DIR) / "scenarios" / "reach.toml");
   const std::string reach((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const Scenario s =
-      io::parse_scenario(reach + "\"endpoint.final_eror\" = 1e-3\n", "t.toml");
+  const Scenario s = io::parse_scenario(reach + "\"endpoint.final_eror\" = 1e-3\n", "t.toml");
   REQUIRE(s.report.thresholds.size() > 1);
   CHECK_THAT(thrown_by(s), Catch::Matches("t\\.toml:[0-9]+:[0-9]+: report\\.thresholds\\."
                                           "\"endpoint\\.final_eror\": unknown metric path "

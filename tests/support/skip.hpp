@@ -28,9 +28,9 @@ inline void report_skip(const std::string& why) {
 }  // namespace skelarm::test
 
 /// SKELARM_SKIP("fixture " << path << " not found"); then return from the test.
-#define SKELARM_SKIP(message)                          \
-  do {                                                 \
-    std::ostringstream skelarm_skip_text;              \
-    skelarm_skip_text << message;                      \
+#define SKELARM_SKIP(message)                              \
+  do {                                                     \
+    std::ostringstream skelarm_skip_text;                  \
+    skelarm_skip_text << message;                          \
     ::skelarm::test::report_skip(skelarm_skip_text.str()); \
   } while (false)

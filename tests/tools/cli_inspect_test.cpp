@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "cli_run.hpp"
-#include "engine/model/dynamics.hpp"
 #include "engine/io/robot_file.hpp"
+#include "engine/model/dynamics.hpp"
 #include "engine/model/kinematics.hpp"
 #include "test_support.hpp"
 

@@ -88,7 +88,8 @@ inline RunResult run_skelarm(const std::vector<std::string>& args,
   std::string cmd = cwd.empty() ? std::string() : "cd " + shell_quote(cwd.string()) + " && ";
   if (!env.empty()) {
     cmd += "env";
-    for (const std::string& e : env) cmd.append(" ").append(shell_quote(e));
+    for (const std::string& e : env)
+      cmd.append(" ").append(shell_quote(e));
     cmd += " ";
   }
   cmd += shell_quote(SKELARM_BINARY);

@@ -5,11 +5,11 @@
 #include <memory>
 
 #include "engine/control/controllers.hpp"
+#include "engine/model/kinematics.hpp"
 #include "engine/plan/conversion.hpp"
 #include "engine/plan/curves.hpp"
-#include "engine/model/kinematics.hpp"
-#include "engine/sim/simulate.hpp"
 #include "engine/plan/trajectory.hpp"
+#include "engine/sim/simulate.hpp"
 #include "test_support.hpp"
 
 using namespace skelarm;

@@ -21,8 +21,8 @@
 
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/statelog_file.hpp"
-#include "test_support.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -364,7 +364,8 @@ TEST_CASE("statelog_file: writing is atomic and names the path on failure", "[io
 TEST_CASE("statelog_file: numpy reads what we write", "[io][npz][statelog][python]") {
   const auto python = python_with_numpy();
   if (!python) {
-    SKELARM_SKIP("python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
+    SKELARM_SKIP(
+        "python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
     return;
   }
   TempDir dir;

@@ -9,8 +9,8 @@
 
 #include "engine/io/input_error.hpp"
 #include "engine/io/robot_file.hpp"
-#include "test_support.hpp"
 #include "support/skip.hpp"
+#include "test_support.hpp"
 
 namespace {
 
