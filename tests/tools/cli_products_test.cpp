@@ -83,7 +83,7 @@ TEST_CASE("run without pictures (--no-render) or without frames (--no-frames)", 
   CHECK(fs::exists(dir / "b/path.png"));
 }
 
-TEST_CASE("thresholds gate the exit code; an unknown metric is bad input and writes nothing",
+TEST_CASE("thresholds gate the exit code, an unknown metric is bad input and writes nothing",
           "[cli][products]") {
   const fs::path dir = fresh_dir("products_thresholds");
   const auto fail = test::run_skelarm(

@@ -613,7 +613,7 @@ TEST_CASE("located errors: [controller] by type", "[io][scenario]") {
   });
 }
 
-TEST_CASE("[report.thresholds]: metric paths and bounds, located; only the syntax is checked",
+TEST_CASE("[report.thresholds]: metric paths and bounds, located, only the syntax is checked",
           "[io][scenario]") {
   const Scenario s = parse_scenario(kMinimal + R"([report.thresholds]
 "endpoint.final_error" = 0.002

@@ -117,7 +117,7 @@ TEST_CASE("lagrange: derivatives agree with central differences of the interpola
   }
 }
 
-TEST_CASE("lagrange: holds outside the samples; NaN in, NaN out", "[lagrange]") {
+TEST_CASE("lagrange: holds outside the samples, NaN in, NaN out", "[lagrange]") {
   const LagrangeInterpolant lag({0.0, 1.0, 2.0},
                                 (Eigen::MatrixXd(3, 1) << 1.0, 3.0, 2.0).finished());
   Eigen::VectorXd y(1), dy(1), ddy(1);

@@ -18,7 +18,7 @@ TEST_CASE("a MetaValue holds each kind, a table by default", "[meta]") {
   CHECK(MetaValue(MetaValue::Array{1, 2}).array().size() == 2);
 }
 
-TEST_CASE("operator[] creates tables in insertion order; find does not", "[meta]") {
+TEST_CASE("operator[] creates tables in insertion order, find does not", "[meta]") {
   MetaValue root;
   root["run"]["seed"] = 7;
   root["alpha"] = "a";
