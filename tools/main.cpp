@@ -14,6 +14,8 @@
 #include "cli_values.hpp"
 #include "commands.hpp"
 #include "engine/io/input_error.hpp"
+#include "engine/io/output_folder.hpp"
+#include "engine/io/printable.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/arm_model.hpp"
@@ -38,7 +40,7 @@ std::string one_line(std::string s) {
 }
 
 void print_error(const std::string& message) {
-  std::cerr << "skelarm: " << one_line(message) << '\n';
+  std::cerr << "skelarm: " << io::printable(one_line(message)) << '\n';  // input may hold ESC
 }
 
 /// Writes `j` to stdout; exit code 3 when that fails.
@@ -230,6 +232,9 @@ int main(int argc, char** argv) {
     return cli::run(argc, argv);
   } catch (const io::InputError& e) {
     cli::print_error(e.what());
+    return cli::kExitBadInput;
+  } catch (const io::OutputRefused& e) {
+    cli::print_error(std::string("--out ") + e.what());
     return cli::kExitBadInput;
   } catch (const cli::OutputError& e) {
     cli::print_error(e.what());

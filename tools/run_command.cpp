@@ -18,6 +18,7 @@
 #include "cli_values.hpp"
 #include "engine/base/text.hpp"
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/output_folder.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/kinematics.hpp"
@@ -34,58 +35,6 @@ std::atomic<int> g_interrupted{0};
 extern "C" void on_signal(int sig) {
   g_interrupted.store(sig);
 }
-
-// A folder beside `out` that is removed unless committed into place.
-class StagingFolder {
- public:
-  explicit StagingFolder(fs::path out) : out_(std::move(out)) {
-    const fs::path parent = out_.parent_path().empty() ? fs::path(".") : out_.parent_path();
-    fs::create_directories(parent);
-    tmp_ = parent / ("." + out_.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    fs::remove_all(tmp_);
-    fs::create_directory(tmp_);
-  }
-  ~StagingFolder() {
-    std::error_code ec;
-    if (!committed_) fs::remove_all(tmp_, ec);
-  }
-  StagingFolder(const StagingFolder&) = delete;
-  StagingFolder& operator=(const StagingFolder&) = delete;
-
-  const fs::path& path() const { return tmp_; }
-
-  /// Replace `out` by the staged folder (the old one is removed only once the new one is in).
-  void commit() {
-    const fs::path old = tmp_.string() + ".old";
-    std::error_code ec;
-    fs::remove_all(old, ec);
-    const bool had = fs::exists(out_);
-    if (had) fs::rename(out_, old);
-    fs::rename(tmp_, out_);
-    committed_ = true;
-    if (had) fs::remove_all(old, ec);
-  }
-
-  /// Move every entry of the staged folder into `out` (created when missing), replacing the
-  /// entries of the same name and keeping the others: re-rendering or re-reporting a saved
-  /// run's folder in place.
-  void commit_into() {
-    fs::create_directories(out_);
-    for (const fs::directory_entry& e : fs::directory_iterator(tmp_)) {
-      const fs::path target = out_ / e.path().filename();
-      std::error_code ec;
-      fs::remove_all(target, ec);
-      fs::rename(e.path(), target);
-    }
-    committed_ = true;
-    std::error_code ec;
-    fs::remove_all(tmp_, ec);
-  }
-
- private:
-  fs::path out_, tmp_;
-  bool committed_{false};
-};
 
 MetaValue provenance() {
   MetaValue p;
@@ -245,6 +194,8 @@ std::string failure_text(const ProductOutcome& p) {
 }  // namespace
 
 RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options) {
+  // The output is checked (and its staging folder made) before any work.
+  io::StagedFolder staging(options.out, io::FolderKind::run);
   const auto start = std::chrono::steady_clock::now();
   RunOutcome outcome;
   std::string reason;
@@ -252,7 +203,6 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  StagingFolder staging(options.out);
   try {
     io::write_state_log(log, staging.path() / "run.sklog.npz");
     io::save_scenario(portable_scenario(loaded), staging.path() / "scenario.toml");
@@ -316,7 +266,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
                  "(no task reference, target or thresholds)\n";
   const double load =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  StagingFolder staging(out);
+  io::StagedFolder staging(out, io::FolderKind::run, io::CommitMode::merge);
   ProductOptions options = products;
   options.images_dir = out;
   const ProductOutcome p =

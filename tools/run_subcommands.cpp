@@ -18,6 +18,7 @@
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/log_export.hpp"
+#include "engine/io/output_folder.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "products.hpp"
@@ -128,7 +129,8 @@ int run_command(const RunArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const LoadedScenario loaded = load_for_run(file, overrides_of(a));
   RunOptions o;
-  o.out = a.out.empty() ? fs::path("out") / loaded.scenario.name : fs::path(a.out);
+  o.out = a.out.empty() ? fs::path("out") / io::safe_component(loaded.scenario.name, "scenario")
+                        : fs::path(a.out);
   o.quiet = a.quiet;
   o.products = products_of(a.products);
   o.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -143,7 +145,9 @@ int rerun_command(const LogArgs& a) {
   const StateLog log = read_log(a.log);
   const LoadedScenario loaded = scenario_from_log(log, a.log);
   RunOptions o;
-  o.out = a.out.empty() ? fs::path("out") / (loaded.scenario.name + "-rerun") : fs::path(a.out);
+  o.out = a.out.empty()
+              ? fs::path("out") / io::safe_component(loaded.scenario.name + "-rerun", "rerun")
+              : fs::path(a.out);
   o.quiet = a.quiet;
   o.products = products_of(a.products);
   return finish(run_and_write(loaded, o), a.quiet);
@@ -223,7 +227,7 @@ fs::path default_products_dir(const std::string& log) {
       stem.resize(stem.size() - ext.size());
       break;
     }
-  return fs::path("out") / stem;
+  return fs::path("out") / io::safe_component(stem, "log");
 }
 
 int render_command(const LogArgs& a) {
@@ -255,13 +259,14 @@ struct BatchJob {
 std::vector<BatchJob> batch_jobs(const BatchArgs& a) {
   std::vector<BatchJob> jobs;
   for (const std::string& s : a.scenarios) {
-    const std::string stem = fs::path(s).stem().string();
+    const std::string stem = io::safe_component(fs::path(s).stem().string(), "scenario");
     if (a.controllers.empty()) {
       jobs.push_back({s, std::nullopt, stem});
       continue;
     }
     for (const std::string& c : a.controllers)
-      jobs.push_back({s, fs::path(c), stem + "-" + fs::path(c).stem().string()});
+      jobs.push_back({s, fs::path(c),
+                      stem + "-" + io::safe_component(fs::path(c).stem().string(), "controller")});
   }
   return jobs;
 }
@@ -366,6 +371,7 @@ int batch_command(const BatchArgs& a) {
   if (products.video) throw UsageError("--video is for one run; batch does not take it");
   const std::vector<BatchJob> jobs = batch_jobs(a);
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
+  io::claim_folder(a.out, io::FolderKind::batch);
   const BatchResults res = run_batch(a, jobs, loaded, products);
   int code = 0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {

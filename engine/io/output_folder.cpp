@@ -131,14 +131,14 @@ std::string_view marker_name(FolderKind kind) {
   return kind == FolderKind::run ? ".skelarm-run" : ".skelarm-batch";
 }
 
-fs::path normalise_output_path(const fs::path& given) {
+fs::path normalise_output_path(const fs::path& given, bool allow_current) {
   if (given.empty()) throw OutputRefused(given, "an empty output path");
   fs::path p = fs::absolute(given).lexically_normal();
   if (!p.has_filename()) p = p.parent_path();  // "dir/" → "dir"
   if (p == p.root_path()) throw OutputRefused(p, "refusing to write over the file-system root");
   const fs::path cwd = fs::current_path().lexically_normal();
   const fs::path rel = cwd.lexically_relative(p);
-  if (!rel.empty() && *rel.begin() != "..") {
+  if (!allow_current && !rel.empty() && *rel.begin() != "..") {
     throw OutputRefused(p,
                         "is the current directory or a folder above it; give a new folder "
                         "(e.g. --out out/run1)");
@@ -162,6 +162,7 @@ void check_replaceable(const fs::path& destination, FolderKind kind) {
     throw OutputRefused(destination, std::string("exists and is not a folder; skelarm writes a ") +
                                          what + " folder there only when nothing is there");
   }
+  if (fs::is_empty(destination, ec) && !ec) return;  // nothing there to lose
   if (!is_skelarm_folder(destination, kind)) {
     throw OutputRefused(destination, std::string("exists and was not written by skelarm as a ") +
                                          what + " folder (it has no " +
@@ -201,8 +202,16 @@ int remove_stale_staging(const fs::path& destination) {
   return removed;
 }
 
-StagedFolder::StagedFolder(fs::path destination, FolderKind kind)
-    : destination_(normalise_output_path(destination)), kind_(kind) {
+fs::path claim_folder(const fs::path& folder, FolderKind kind) {
+  const fs::path path = normalise_output_path(folder);
+  check_replaceable(path, kind);
+  fs::create_directories(path);
+  if (!fs::exists(path / marker_name(kind))) write_marker(path, kind);
+  return path;
+}
+
+StagedFolder::StagedFolder(fs::path destination, FolderKind kind, CommitMode mode)
+    : destination_(normalise_output_path(destination, mode == CommitMode::merge)), kind_(kind) {
   check_replaceable(destination_, kind_);
   for (fs::path p = parent_of(destination_); !fs::exists(p); p = parent_of(p))
     created_parents_.push_back(p);

@@ -27,20 +27,31 @@ class OutputRefused : public std::runtime_error {
 /// What a skelarm folder holds; each kind has its own marker file.
 enum class FolderKind { run, batch };
 
+/// How a staged folder lands: replacing the destination whole, or merged into it entry by entry.
+enum class CommitMode { replace, merge };
+
 /// The marker file a folder of `kind` carries (".skelarm-run", ".skelarm-batch").
 std::string_view marker_name(FolderKind kind);
 
 /// An output path from the command line made absolute and lexically normal, without a trailing
-/// separator. Throws OutputRefused for an empty path, the file-system root, and the current
-/// directory or any folder above it (replacing those would remove the caller's own work).
-std::filesystem::path normalise_output_path(const std::filesystem::path& given);
+/// separator. Throws OutputRefused for an empty path, the file-system root, and (unless
+/// `allow_current`) the current directory or any folder above it: replacing those would remove
+/// the caller's own work.
+std::filesystem::path normalise_output_path(const std::filesystem::path& given,
+                                            bool allow_current = false);
 
 /// Whether `folder` is one that skelarm wrote as `kind`: it carries the marker, or (folders of
 /// earlier versions, written before markers existed) holds only names skelarm writes there.
 bool is_skelarm_folder(const std::filesystem::path& folder, FolderKind kind);
 
-/// Throws OutputRefused unless `destination` is absent or a folder skelarm wrote as `kind`.
+/// Throws OutputRefused unless `destination` is absent, an empty folder, or a folder skelarm
+/// wrote as `kind`.
 void check_replaceable(const std::filesystem::path& destination, FolderKind kind);
+
+/// Make `folder` a skelarm folder of `kind` written in place (a batch folder, whose runs are
+/// committed one by one): refused as check_replaceable refuses, else created with its parents
+/// and marked. Returns the normalised path.
+std::filesystem::path claim_folder(const std::filesystem::path& folder, FolderKind kind);
 
 /// A name derived from input (a scenario's or a log's file name, a batch run name) made safe as
 /// one path component: separators, control characters and anything outside [A-Za-z0-9._+-]
@@ -54,7 +65,10 @@ class StagedFolder {
   /// Checks the destination (check_replaceable), removes stale staging folders of runs that no
   /// longer exist, creates the missing parents and the staging folder with its marker.
   /// Throws OutputRefused, or std::filesystem::filesystem_error when a folder cannot be made.
-  StagedFolder(std::filesystem::path destination, FolderKind kind);
+  /// With CommitMode::merge the destination may be the current directory (re-rendering the run
+  /// folder one stands in); commit_into must then be used.
+  StagedFolder(std::filesystem::path destination, FolderKind kind,
+               CommitMode mode = CommitMode::replace);
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
