@@ -4,17 +4,16 @@
 
 #include <algorithm>
 #include <cassert>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <tuple>
 #include <utility>
+
+#include "engine/io/input_file.hpp"
 
 namespace skelarm::io::detail {
 
@@ -623,13 +622,8 @@ TableReader TableReader::load(const std::filesystem::path& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw InputError(name, 0, 0, "", "cannot read the file: it is a directory");
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw InputError(name, 0, 0, "", "cannot open the file: " + std::string(std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(name, 0, 0, "", "cannot read the file");
-  return parse(text.str(), name);
+  // Regular files only (a FIFO or /dev/zero is refused before reading), of bounded size.
+  return parse(read_input_text(file, kMaxTextInputBytes, "file"), name);
 }
 
 const std::string& TableReader::file() const {
