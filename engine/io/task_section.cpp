@@ -8,6 +8,7 @@
 #include <system_error>
 #include <vector>
 
+#include "engine/base/color_text.hpp"
 #include "engine/base/text.hpp"
 #include "engine/io/detail/section_reader.hpp"
 
@@ -19,6 +20,23 @@ namespace fs = std::filesystem;
 constexpr std::string_view kTargetShape =
     "[x, y] or a table { pos = [x, y], label, color, tolerance }";
 
+/// A colour as parse_color_text reads it; an unknown one fails with the close names.
+std::string color_or(TableReader& t, std::string_view key, std::string fallback) {
+  const std::optional<ValueReader> v = t.optional_value(key);
+  if (!v) return fallback;
+  std::string text = v->string();
+  if (parse_color_text(text)) return text;
+  std::vector<std::string_view> names;
+  for (const NamedColor& c : kNamedColors)
+    names.push_back(c.name);
+  std::string message = "unknown colour " + in_quotes(text) +
+                        "; expected a CSS colour name, a tab10 name (\"tab:blue\" …) or "
+                        "\"#rrggbb\"";
+  const std::vector<std::string_view> matches = close_matches(text, names);
+  if (!matches.empty()) message += "; " + did_you_mean(matches);
+  v->fail(message);
+}
+
 TargetSpec read_target(const ValueReader& v) {
   TargetSpec target;
   if (v.kind() == ValueKind::array) {
@@ -29,7 +47,7 @@ TargetSpec read_target(const ValueReader& v) {
   TableReader t = v.table();
   target.pos = t.vec2("pos");
   target.label = t.string_or("label", "");
-  target.color = t.string_or("color", "purple");
+  target.color = color_or(t, "color", "purple");
   target.tolerance = t.optional_number("tolerance", Rule::positive());
   t.finish();
   return target;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/base/color_text.hpp"
+
 namespace skelarm::render {
 
 Color mix(Color c, Color towards, double amount) {
@@ -15,95 +17,10 @@ Color mix(Color c, Color towards, double amount) {
   return {channel(c.r, towards.r), channel(c.g, towards.g), channel(c.b, towards.b)};
 }
 
-namespace {
-
-struct NamedColor {
-  std::string_view name;
-  Color color;
-};
-
-// CSS2's 17 basic colours, a few common CSS3 names, and Matplotlib's tab10 names, so that a
-// scenario's target colour can be written the way the reference implementation's files do.
-constexpr std::array<NamedColor, 42> kNamedColors{{
-    {"black", {0, 0, 0}},
-    {"silver", {192, 192, 192}},
-    {"gray", {128, 128, 128}},
-    {"grey", {128, 128, 128}},
-    {"white", {255, 255, 255}},
-    {"maroon", {128, 0, 0}},
-    {"red", {255, 0, 0}},
-    {"purple", {128, 0, 128}},
-    {"fuchsia", {255, 0, 255}},
-    {"magenta", {255, 0, 255}},
-    {"green", {0, 128, 0}},
-    {"lime", {0, 255, 0}},
-    {"olive", {128, 128, 0}},
-    {"yellow", {255, 255, 0}},
-    {"navy", {0, 0, 128}},
-    {"blue", {0, 0, 255}},
-    {"teal", {0, 128, 128}},
-    {"aqua", {0, 255, 255}},
-    {"cyan", {0, 255, 255}},
-    {"orange", {255, 165, 0}},
-    {"brown", {165, 42, 42}},
-    {"pink", {255, 192, 203}},
-    {"gold", {255, 215, 0}},
-    {"darkgreen", {0, 100, 0}},
-    {"darkred", {139, 0, 0}},
-    {"darkblue", {0, 0, 139}},
-    {"darkorange", {255, 140, 0}},
-    {"lightgray", {211, 211, 211}},
-    {"lightgrey", {211, 211, 211}},
-    {"darkgray", {169, 169, 169}},
-    {"darkgrey", {169, 169, 169}},
-    {"violet", {238, 130, 238}},
-    {"tab:blue", {31, 119, 180}},
-    {"tab:orange", {255, 127, 14}},
-    {"tab:green", {44, 160, 44}},
-    {"tab:red", {214, 39, 40}},
-    {"tab:purple", {148, 103, 189}},
-    {"tab:brown", {140, 86, 75}},
-    {"tab:pink", {227, 119, 194}},
-    {"tab:gray", {127, 127, 127}},
-    {"tab:olive", {188, 189, 34}},
-    {"tab:cyan", {23, 190, 207}},
-}};
-
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-char lower(char c) {
-  return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
-}
-
-}  // namespace
-
 std::optional<Color> parse_color(std::string_view text) {
-  if (!text.empty() && text.front() == '#') {
-    const std::string_view hex = text.substr(1);
-    if (hex.size() != 6 && hex.size() != 3) return std::nullopt;
-    std::array<int, 6> d{};
-    for (std::size_t i = 0; i < hex.size(); ++i)
-      if ((d[i] = hex_digit(hex[i])) < 0) return std::nullopt;
-    // "#rgb" is CSS shorthand for "#rrggbb".
-    if (hex.size() == 3)
-      return Color{static_cast<std::uint8_t>(d[0] * 17), static_cast<std::uint8_t>(d[1] * 17),
-                   static_cast<std::uint8_t>(d[2] * 17)};
-    return Color{static_cast<std::uint8_t>(d[0] * 16 + d[1]),
-                 static_cast<std::uint8_t>(d[2] * 16 + d[3]),
-                 static_cast<std::uint8_t>(d[4] * 16 + d[5])};
-  }
-  // CSS colour names are case-insensitive; "tab:grey" is Matplotlib's alias of "tab:gray".
-  std::string name(text.size(), '\0');
-  std::transform(text.begin(), text.end(), name.begin(), lower);
-  if (name == "tab:grey") name = "tab:gray";
-  for (const NamedColor& c : kNamedColors)
-    if (c.name == name) return c.color;
-  return std::nullopt;
+  const std::optional<Rgb> rgb = parse_color_text(text);
+  if (!rgb) return std::nullopt;
+  return Color{rgb->r, rgb->g, rgb->b};
 }
 
 std::string to_string(Color c) {
