@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +23,7 @@
 #include "engine/io/output_folder.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "engine/io/work_limits.hpp"
 #include "products.hpp"
 #include "report/batch.hpp"
 #include "run_command.hpp"
@@ -34,6 +37,7 @@ namespace {
 struct ProductArgs {
   bool no_render{false}, no_frames{false};
   double fps{0.0};
+  io::WorkLimits limits{};
   std::string size, backend{"auto"}, video;
   std::vector<std::string> thresholds;
 };
@@ -92,6 +96,26 @@ ProductOptions products_of(const ProductArgs& a) {
   return p;
 }
 
+/// Installs the work limits the loader checks: the caps from --max-steps, --max-log-gib,
+/// --max-frames and --max-ghosts, and the frames `p` draws. Call before loading anything.
+void install_work_limits(const ProductArgs& a, const ProductOptions& p) {
+  io::WorkLimits limits = a.limits;
+  limits.fps_override = p.fps;
+  limits.frames = p.render && p.frames.value_or(true);
+  io::set_work_limits(limits);
+}
+
+/// A positive finite number of frames per second; CLI11's PositiveNumber lets nan and inf by.
+const CLI::Validator kFramesPerSecond(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
+        return "expected a positive finite number of frames per second, got \"" + text + "\"";
+      return {};
+    },
+    "N");
+
 std::vector<double> parse_pose(const std::string& text) {
   std::vector<double> v;
   std::string item;
@@ -127,12 +151,14 @@ int run_command(const RunArgs& a) {
   const std::optional<fs::path> file =
       a.scenario.empty() ? std::nullopt : std::optional<fs::path>(a.scenario);
   const auto start = std::chrono::steady_clock::now();
+  const ProductOptions products = products_of(a.products);
+  install_work_limits(a.products, products);
   const LoadedScenario loaded = load_for_run(file, overrides_of(a));
   RunOptions o;
   o.out = a.out.empty() ? fs::path("out") / io::safe_component(loaded.scenario.name, "scenario")
                         : fs::path(a.out);
   o.quiet = a.quiet;
-  o.products = products_of(a.products);
+  o.products = products;
   o.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return finish(run_and_write(loaded, o), a.quiet);
 }
@@ -142,6 +168,8 @@ StateLog read_log(const std::string& path) {
 }
 
 int rerun_command(const LogArgs& a) {
+  const ProductOptions products = products_of(a.products);
+  install_work_limits(a.products, products);
   const StateLog log = read_log(a.log);
   const LoadedScenario loaded = scenario_from_log(log, a.log);
   RunOptions o;
@@ -149,7 +177,7 @@ int rerun_command(const LogArgs& a) {
               ? fs::path("out") / io::safe_component(loaded.scenario.name + "-rerun", "rerun")
               : fs::path(a.out);
   o.quiet = a.quiet;
-  o.products = products_of(a.products);
+  o.products = products;
   return finish(run_and_write(loaded, o), a.quiet);
 }
 
@@ -235,6 +263,7 @@ int render_command(const LogArgs& a) {
   p.render = true;
   p.report = false;
   p.quiet = a.quiet;
+  install_work_limits(a.products, p);
   const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
   return finish(products_for_log(a.log, out, p), a.quiet);
 }
@@ -244,6 +273,7 @@ int report_command(const LogArgs& a) {
   p.render = false;
   p.report = true;
   p.quiet = a.quiet;
+  install_work_limits(a.products, p);
   const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
   return finish(products_for_log(a.log, out, p), a.quiet);
 }
@@ -368,6 +398,7 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
 
 int batch_command(const BatchArgs& a) {
   const ProductOptions products = products_of(a.products);
+  install_work_limits(a.products, products);
   if (products.video) throw UsageError("--video is for one run; batch does not take it");
   const std::vector<BatchJob> jobs = batch_jobs(a);
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
@@ -392,7 +423,15 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
     sub->add_option("--fps", a.fps,
                     "animation frames per simulated second (overrides [render].fps)")
         ->type_name("N")
+        ->check(kFramesPerSecond);
+    sub->add_option("--max-frames", a.limits.max_frames,
+                    "refuse a run planning more animation frames (default 100000)")
+        ->type_name("N")
         ->check(CLI::PositiveNumber);
+    sub->add_option("--max-ghosts", a.limits.max_ghosts,
+                    "refuse a [render].ghosts above this (default 1000)")
+        ->type_name("N")
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--size", a.size, "frame size in pixels (overrides [render].size)")
         ->type_name("WxH");
     sub->add_option("--backend", a.backend, "off-screen GL: auto (default), osmesa or egl")
@@ -405,6 +444,19 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
                     "gate on a metric, e.g. endpoint.final_error<=0.002 or endpoint.reached==true "
                     "(repeatable; adds to [report.thresholds])")
         ->type_name("METRIC<=VALUE");
+}
+
+/// --max-steps, for the subcommands that simulate.
+void add_step_limit(CLI::App* sub, ProductArgs& a) {
+  sub->add_option("--max-steps", a.limits.max_steps,
+                  "refuse a run of more simulation steps, task.duration / simulator.dt (default "
+                  "100000000)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-log-gib", a.limits.max_log_gib,
+                  "refuse a run whose log would need more memory, GiB (default 4)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
 }
 
 void add_run_options(CLI::App* sub, RunArgs& a) {
@@ -421,6 +473,7 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
       ->type_name("A1,...,An");
   sub->add_flag("--quiet", a.quiet, "no progress or summary on stderr");
   add_product_options(sub, a.products, true, true);
+  add_step_limit(sub, a.products);
 }
 
 }  // namespace
@@ -461,6 +514,7 @@ Dispatch add_rerun(CLI::App& app) {
       ->type_name("DIR");
   rerun->add_flag("--quiet", rr->quiet, "no progress or summary on stderr");
   add_product_options(rerun, rr->products, true, true);
+  add_step_limit(rerun, rr->products);
   rerun->footer("Example:\n  skelarm rerun out/reach/run.sklog.npz --out out/reach-again");
   return {rerun, [rr] { return rerun_command(*rr); }};
 }
@@ -517,6 +571,7 @@ Dispatch add_batch(CLI::App& app) {
       ->type_name("FILE");
   batch->add_flag("--quiet", ba->quiet, "only failures on stderr");
   add_product_options(batch, ba->products, true, true);
+  add_step_limit(batch, ba->products);
   batch->footer(
       "Example:\n  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml "
       "--jobs 2 --out out/compare");

@@ -15,6 +15,7 @@
 #include "engine/io/detail/section_reader.hpp"
 #include "engine/io/detail/table_reader.hpp"
 #include "engine/io/suggest.hpp"
+#include "engine/io/work_limits.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -118,12 +119,19 @@ RenderSpec read_render(TableReader* t) {
     const std::vector<ValueReader> wh = size->elements();
     r.width = to_int(wh[0], positive);
     r.height = to_int(wh[1], positive);
+    for (const auto& [side, v] : {std::pair{r.width, &wh[0]}, std::pair{r.height, &wh[1]}})
+      if (side > kMaxFrameSide)
+        v->fail("expected at most " + std::to_string(kMaxFrameSide) + " pixels, got " +
+                std::to_string(side) + " (the largest frame side skelarm draws)");
   }
   r.fps = t->number_or("fps", r.fps, Rule::positive());
   r.frames = t->boolean_or("frames", r.frames);
   r.show_com = t->boolean_or("show_com", r.show_com);
   r.trail = t->boolean_or("trail", r.trail);
   r.ghosts = int_or(*t, "ghosts", r.ghosts, Rule::non_negative());
+  if (const int cap = work_limits().max_ghosts; r.ghosts > cap)
+    t->fail("ghosts", "expected at most " + std::to_string(cap) + " ghosts, got " +
+                          std::to_string(r.ghosts) + raise_hint("--max-ghosts"));
   t->finish();
   return r;
 }
@@ -168,6 +176,58 @@ ReportSpec read_report(TableReader* t) {
   }
   t->finish();
   return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Work limits: the steps and frames a scenario plans, checked before any work
+
+/// Throws `message` at `section.key` of `root` when the file has it (no section: skip), else at
+/// task.duration, else at [task] (which a scenario always has), else at the document.
+[[noreturn]] void fail_at(TableReader& root, std::string_view section, std::string_view key,
+                          const std::string& message) {
+  const std::pair<std::string_view, std::string_view> places[] = {
+      {section, key}, {"task", "duration"}, {"task", ""}};
+  for (const auto& [s, k] : places) {
+    if (s.empty() || !root.has(s)) continue;
+    std::optional<ValueReader> v = root.optional_value(s);
+    if (v->kind() != ValueKind::table) continue;
+    TableReader t = v->table();
+    if (k.empty()) t.fail(message);
+    if (t.has(k)) t.fail(k, message);
+    t.ignore_rest();
+  }
+  root.fail(message);
+}
+
+void check_work_limits(TableReader& root, const Scenario& s) {
+  const WorkLimits& limits = work_limits();
+  const double duration = s.task.duration, dt = s.simulator.dt;
+  const double steps = planned_steps(duration, dt);
+  if (steps > limits.max_steps)
+    fail_at(root, "simulator", "dt",
+            "the run would take " + count_text(steps) + " simulation steps (task.duration " +
+                format_number(duration) + " s / simulator.dt " + format_number(dt) +
+                " s), more than the limit of " + count_text(limits.max_steps) +
+                "; use a larger dt or a shorter duration" + raise_hint("--max-steps"));
+  const double log_bytes = planned_log_bytes(steps, s.skeleton.links.size());
+  if (log_bytes > limits.max_log_gib * 1073741824.0)
+    fail_at(root, "simulator", "dt",
+            "the run's log would take at least " + count_text(std::round(log_bytes / 1e6)) +
+                " MB of memory (" + count_text(steps) + " steps of task.duration " +
+                format_number(duration) + " s / simulator.dt " + format_number(dt) +
+                " s), more than the limit of " + format_number(limits.max_log_gib) +
+                " GiB; use a larger dt or a shorter duration" + raise_hint("--max-log-gib"));
+  if (!limits.frames || !s.render.frames) return;
+  const double fps = limits.fps_override.value_or(s.render.fps);
+  const double frames = planned_frames(duration, dt, fps);
+  if (frames <= limits.max_frames) return;
+  const std::string fps_name = limits.fps_override ? "--fps " : "render.fps ";
+  fail_at(root, limits.fps_override ? "" : "render", "fps",
+          "the animation would have " + count_text(frames) + " frames (task.duration " +
+              format_number(duration) + " s at " + fps_name + format_number(fps) +
+              "), more than the limit of " + count_text(limits.max_frames) +
+              "; lower the fps, set [render] frames = false or pass --no-frames" +
+              raise_hint("--max-frames"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,6 +301,7 @@ Scenario read_scenario(TableReader& root, const std::string& source_name,
   s.render = with_optional_table(root, "render", &read_render);
   s.report = with_optional_table(root, "report", &read_report);
   root.finish();
+  check_work_limits(root, s);
   return s;
 }
 
@@ -299,6 +360,7 @@ void read_override(TableReader& root, Scenario& s, std::string_view section,
     s.report = read_report(&t);
   }
   root.finish();
+  check_work_limits(root, s);
 }
 
 void check_overridable(std::string_view section) {

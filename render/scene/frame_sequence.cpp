@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/base/text.hpp"
@@ -58,19 +59,31 @@ Vec2 label_direction(const std::vector<Vec2>& reference, const View& view, Vec2 
   return {0.0, 1.0};
 }
 
-}  // namespace
-
-std::vector<double> frame_times(const std::vector<double>& log_time, double fps) {
+/// The index of frame_times' last frame when it samples at `fps`, nullopt when it takes every
+/// log frame instead.
+std::optional<double> last_sampled_frame(const std::vector<double>& log_time, double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps))
     throw std::invalid_argument("fps must be a positive number, got " + format_number(fps));
-  if (log_time.size() <= 1) return log_time;
-  const double t0 = log_time.front(), span = log_time.back() - t0;
-  if (fps * median_step(log_time) >= 1.0 - kRateSlack) return log_time;
-  const long last = static_cast<long>(std::floor(span * fps + 1e-9));
+  if (log_time.size() <= 1) return std::nullopt;
+  if (fps * median_step(log_time) >= 1.0 - kRateSlack) return std::nullopt;
+  return std::floor((log_time.back() - log_time.front()) * fps + 1e-9);
+}
+
+}  // namespace
+
+double planned_frame_count(const std::vector<double>& log_time, double fps) {
+  const std::optional<double> last = last_sampled_frame(log_time, fps);
+  return last ? *last + 1.0 : static_cast<double>(log_time.size());
+}
+
+std::vector<double> frame_times(const std::vector<double>& log_time, double fps) {
+  const std::optional<double> last_frame = last_sampled_frame(log_time, fps);
+  if (!last_frame) return log_time;
+  const long last = static_cast<long>(*last_frame);
   std::vector<double> t;
   t.reserve(static_cast<std::size_t>(last) + 1);
   for (long j = 0; j <= last; ++j)
-    t.push_back(t0 + static_cast<double>(j) / fps);
+    t.push_back(log_time.front() + static_cast<double>(j) / fps);
   return t;
 }
 

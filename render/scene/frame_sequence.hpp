@@ -21,6 +21,11 @@ namespace skelarm::render {
 /// fps ≥ 1 / (median log step).
 std::vector<double> frame_times(const std::vector<double>& log_time, double fps);
 
+/// How many frames frame_times(log_time, fps) plans, without making the list: what a work
+/// limit compares before rendering (a log with a huge last time plans billions). A double, so
+/// that an absurd span stays representable. Throws as frame_times on a bad fps.
+double planned_frame_count(const std::vector<double>& log_time, double fps);
+
 /// Where time t falls in a log: between frames k and k + 1 with weight a ∈ [0, 1] on frame
 /// k + 1. Before the first frame a = 0 at k = 0; after the last, frame k + 1 is the last with a
 /// = 1.

@@ -5,11 +5,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "engine/io/scenario_file.hpp"
+#include "engine/io/work_limits.hpp"
 #include "scenario_test_support.hpp"
 #include "support/skip.hpp"
 #include "test_support.hpp"
@@ -332,6 +334,12 @@ TEST_CASE("round trip: hand-built scenarios covering every field", "[io][scenari
 }
 
 TEST_CASE("round trip: doubles come back bit for bit", "[io][scenario]") {
+  // Random durations, steps and frame rates plan any amount of work: no work limits here.
+  constexpr double kNoCap = std::numeric_limits<double>::infinity();
+  skelarm::io::set_work_limits({.max_steps = kNoCap, .max_frames = kNoCap, .max_log_gib = kNoCap});
+  struct RestoreLimits {
+    ~RestoreLimits() { skelarm::io::set_work_limits({}); }
+  } restore;
   std::mt19937_64 rng(20240611);
   for (int trial = 0; trial < 200; ++trial) {
     Scenario s = hand_built();

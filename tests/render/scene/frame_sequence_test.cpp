@@ -109,3 +109,19 @@ TEST_CASE("bad render input is rejected with a message", "[scene]") {
   CHECK_THROWS_WITH(FrameSequence(wrong, SceneOptions{}, kMetrics),
                     "the log's q has 2 columns but the arm has 3 joints");
 }
+
+TEST_CASE("planned_frame_count is the size of frame_times, without making the list",
+          "[scene][frames]") {
+  std::vector<double> steps(1001);
+  for (std::size_t k = 0; k < steps.size(); ++k)
+    steps[k] = 0.002 * static_cast<double>(k);
+  for (double fps : {1.0, 30.0, 499.0, 500.0, 1e6}) {
+    INFO("fps " << fps);
+    CHECK(planned_frame_count(steps, fps) == static_cast<double>(frame_times(steps, fps).size()));
+  }
+  CHECK(planned_frame_count({0.0}, 30.0) == 1.0);
+  CHECK(planned_frame_count({}, 30.0) == 0.0);
+  // A log with a huge last time plans billions of frames; counted, not listed.
+  CHECK(planned_frame_count({0.0, 0.01, 0.02, 1e8}, 30.0) == 3e9 + 1.0);
+  CHECK_THROWS_WITH(planned_frame_count(steps, std::nan("")), Contains("fps must be a positive"));
+}
