@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -96,13 +97,27 @@ ProductOptions products_of(const ProductArgs& a) {
   return p;
 }
 
+constexpr double kNoCap = std::numeric_limits<double>::infinity();
+
+/// Whether a command simulates (run, rerun, batch) or only reads a log that exists.
+enum class Work { simulate, read_log };
+
 /// Installs the work limits the loader checks: the caps from --max-steps, --max-log-gib,
-/// --max-frames and --max-ghosts, and the frames `p` draws. Call before loading anything.
-void install_work_limits(const ProductArgs& a, const ProductOptions& p) {
+/// --max-frames and --max-ghosts, and the frames `p` draws. A command that only reads a log
+/// plans no steps: the step and log-memory caps do not apply to the scenario embedded in it
+/// (a run made with --max-steps raised can still be rendered and reported). Call before
+/// loading anything.
+void install_work_limits(const ProductArgs& a, const ProductOptions& p, Work work) {
   io::WorkLimits limits = a.limits;
+  if (work == Work::read_log) limits.max_steps = limits.max_log_gib = kNoCap;
   limits.fps_override = p.fps;
   limits.frames = p.render && p.frames.value_or(true);
   io::set_work_limits(limits);
+}
+
+/// The limits of export and export-config, which plan no work at all.
+void install_no_work_limits() {
+  io::set_work_limits({.max_steps = kNoCap, .max_frames = kNoCap, .max_log_gib = kNoCap});
 }
 
 /// A positive finite number of frames per second; CLI11's PositiveNumber lets nan and inf by.
@@ -152,7 +167,7 @@ int run_command(const RunArgs& a) {
       a.scenario.empty() ? std::nullopt : std::optional<fs::path>(a.scenario);
   const auto start = std::chrono::steady_clock::now();
   const ProductOptions products = products_of(a.products);
-  install_work_limits(a.products, products);
+  install_work_limits(a.products, products, Work::simulate);
   const LoadedScenario loaded = load_for_run(file, overrides_of(a));
   RunOptions o;
   o.out = a.out.empty() ? fs::path("out") / io::safe_component(loaded.scenario.name, "scenario")
@@ -169,7 +184,7 @@ StateLog read_log(const std::string& path) {
 
 int rerun_command(const LogArgs& a) {
   const ProductOptions products = products_of(a.products);
-  install_work_limits(a.products, products);
+  install_work_limits(a.products, products, Work::simulate);
   const StateLog log = read_log(a.log);
   const LoadedScenario loaded = scenario_from_log(log, a.log);
   RunOptions o;
@@ -182,6 +197,7 @@ int rerun_command(const LogArgs& a) {
 }
 
 int export_config_command(const LogArgs& a) {
+  install_no_work_limits();
   const StateLog log = read_log(a.log);
   const LoadedScenario loaded = scenario_from_log(log, a.log);
   try {
@@ -202,6 +218,7 @@ std::vector<std::string> split_names(const std::string& text) {
 }
 
 int export_command(const LogArgs& a) {
+  install_no_work_limits();
   StateLog log = read_log(a.log);
   if (a.stride != 1 || !a.channels.empty()) {
     try {
@@ -263,7 +280,7 @@ int render_command(const LogArgs& a) {
   p.render = true;
   p.report = false;
   p.quiet = a.quiet;
-  install_work_limits(a.products, p);
+  install_work_limits(a.products, p, Work::read_log);
   const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
   return finish(products_for_log(a.log, out, p), a.quiet);
 }
@@ -273,7 +290,7 @@ int report_command(const LogArgs& a) {
   p.render = false;
   p.report = true;
   p.quiet = a.quiet;
-  install_work_limits(a.products, p);
+  install_work_limits(a.products, p, Work::read_log);
   const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
   return finish(products_for_log(a.log, out, p), a.quiet);
 }
@@ -398,7 +415,7 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
 
 int batch_command(const BatchArgs& a) {
   const ProductOptions products = products_of(a.products);
-  install_work_limits(a.products, products);
+  install_work_limits(a.products, products, Work::simulate);
   if (products.video) throw UsageError("--video is for one run; batch does not take it");
   const std::vector<BatchJob> jobs = batch_jobs(a);
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);

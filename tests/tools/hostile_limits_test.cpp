@@ -125,3 +125,24 @@ TEST_CASE("hostile: an unknown colour name is refused with close names", "[cli][
                     "colour.toml:36:58: task.target.color: unknown colour \"purpel\"");
   CHECK_THAT(r.err, Contains("did you mean \"purple\"?"));
 }
+
+TEST_CASE("hostile: the command line sets the caps, the scenario cannot", "[cli][hostile]") {
+  const Sandbox box("raise");
+  // reach.toml is 1000 steps of 2 ms.
+  check_refused(box, {"run", "reach.toml", "--out", "r", "--no-render", "--max-steps", "999"},
+                "reach.toml:41:6: simulator.dt: the run would take 1000 simulation steps "
+                "(task.duration 2 s / simulator.dt 0.002 s), more than the limit of 999");
+  const BoundedResult ok = run_bounded(
+      {"run", "reach.toml", "--out", "r", "--no-render", "--max-steps", "1000"}, box.root);
+  INFO(ok.err);
+  CHECK(ok.exit_code == 0);
+  // The same caps hold for the scenario a log embeds when it is run again.
+  check_refused(box,
+                {"rerun", "r/run.sklog.npz", "--out", "r2", "--no-render", "--max-steps", "10"},
+                "simulator.dt: the run would take 1000 simulation steps");
+  // A key of that name in the file is unknown: the caps are not the file's to raise.
+  box.write_reach_with("own.toml", "enforce_limits = true",
+                       "enforce_limits = true\nmax_steps = 1e12");
+  check_refused(box, {"run", "own.toml", "--out", "o", "--no-render"},
+                "simulator.max_steps: unknown key");
+}
