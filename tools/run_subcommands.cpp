@@ -23,6 +23,7 @@
 #include "engine/io/statelog_file.hpp"
 #include "products.hpp"
 #include "report/batch.hpp"
+#include "sweep_command.hpp"
 #include "run_command.hpp"
 
 namespace skelarm::cli {
@@ -567,9 +568,12 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   const std::vector<Dispatch> subcommands = {
       add_run(app),   add_rerun(app),  add_export_config(app), add_export(app),
       add_batch(app), add_render(app), add_report(app)};
-  return [subcommands]() -> int {
+  const auto [sweep, sweep_command] = add_sweep(app);
+  std::vector<Dispatch> all = subcommands;
+  all.push_back({sweep, sweep_command});
+  return [all]() -> int {
     install_interrupt_handlers();
-    for (const Dispatch& d : subcommands)
+    for (const Dispatch& d : all)
       if (d.sub->parsed()) return d.command();
     return -1;
   };

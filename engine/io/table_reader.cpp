@@ -436,6 +436,10 @@ SourceLocation ValueReader::location() const {
   return SourceLocation{.file = doc_->file, .line = line, .column = column, .key_path = key_path_};
 }
 
+bool ValueReader::is_integer() const {
+  return as_node(node_).is_integer();
+}
+
 std::string ValueReader::describe() const {
   return describe_node(as_node(node_));
 }

@@ -67,6 +67,8 @@ struct Document;
 class ValueReader {
  public:
   ValueKind kind() const;
+  /// Whether the value is a TOML integer (a number written without a fraction or exponent).
+  bool is_integer() const;
   /// Dotted key path of this value ("skeleton.link[0].com").
   const std::string& key_path() const;
   const std::string& file() const;
