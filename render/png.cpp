@@ -218,8 +218,19 @@ PngWriterPool::PngWriterPool(int threads, PngOptions options, int queue_limit)
   if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   impl_->options = options;
   impl_->queue_limit = static_cast<std::size_t>(queue_limit > 0 ? queue_limit : 2 * threads);
-  for (int i = 0; i < threads; ++i)
-    impl_->workers.emplace_back([this] { impl_->run(); });
+  try {
+    for (int i = 0; i < threads; ++i)
+      impl_->workers.emplace_back([this] { impl_->run(); });
+  } catch (...) {  // a thread could not start (no memory for its stack): stop the started ones
+    {
+      std::lock_guard lock(impl_->mutex);
+      impl_->stopping = true;
+    }
+    impl_->has_work.notify_all();
+    for (std::thread& t : impl_->workers)
+      t.join();
+    throw;
+  }
 }
 
 PngWriterPool::~PngWriterPool() {

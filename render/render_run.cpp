@@ -118,7 +118,8 @@ class VideoPipe {
   VideoPipe(const VideoPipe&) = delete;
   VideoPipe& operator=(const VideoPipe&) = delete;
   ~VideoPipe() {
-    if (fd_ >= 0) {
+    if (fd_ >= 0) {  // abandoned (an error or a signal): stop ffmpeg instead of letting it encode
+      ::kill(pid_, SIGKILL);
       ::close(fd_);
       int status = 0;
       ::waitpid(pid_, &status, 0);

@@ -87,6 +87,22 @@ std::string text_td(std::string_view text) {
 
 }  // namespace
 
+const std::vector<std::string_view>& batch_product_names() {
+  static const std::vector<std::string_view> names = {"index.html", "summary.json"};
+  return names;
+}
+
+bool is_batch_product_name(std::string_view name) {
+  const auto lower = [](char c) {
+    return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+  };
+  for (const std::string_view product : batch_product_names())
+    if (std::equal(name.begin(), name.end(), product.begin(), product.end(),
+                   [&](char a, char b) { return lower(a) == lower(b); }))
+      return true;
+  return false;
+}
+
 const std::vector<BatchColumn>& batch_columns() {
   static const std::vector<BatchColumn> columns = {
       {"endpoint.final_error", "final endpoint error", "m"},

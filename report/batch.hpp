@@ -37,6 +37,13 @@ const std::vector<BatchColumn>& batch_columns();
 /// Empty for a column with fewer than two numeric values: one run is not a comparison.
 std::vector<std::vector<std::size_t>> best_rows(const std::vector<BatchRow>& rows);
 
+/// The files a batch folder holds beside its runs' folders: index.html and summary.json.
+const std::vector<std::string_view>& batch_product_names();
+
+/// Whether a run folder called `name` would be taken for one of batch_product_names() (compared
+/// without regard to case, as on a case-insensitive file system).
+bool is_batch_product_name(std::string_view name);
+
 /// summary.json: schema_version 1, a context block (program, version, git revision, build type
 /// of the first run that has one), counts, "passed" (every run passed), one entry per run with
 /// its headline metrics (exact values; null when unavailable) and the names of its failed

@@ -208,11 +208,18 @@ std::vector<fs::path> list_plots(const fs::path& run_dir) {
 // ---------------------------------------------------------------------------------------------
 // Page sections.
 
+// The verdict of a run as its badge says it: PASS, FAIL (a threshold failed) or DIVERGED (the
+// simulation stopped; its thresholds may all have passed on the part that ran).
+const char* verdict(const Json& m) {
+  if (bool_at(m, "passed", false)) return "PASS";
+  return bool_at(m, "run.diverged", false) ? "DIVERGED" : "FAIL";
+}
+
 std::string summary_section(const Json& m) {
   const bool passed = bool_at(m, "passed", false);
   std::string out = "<section id=\"summary\" class=\"summary\">\n<h2>Summary</h2>\n";
   out += std::string("<p><span id=\"overall\" class=\"badge big ") + (passed ? "pass" : "fail") +
-         "\">" + (passed ? "PASS" : "FAIL") + "</span></p>\n";
+         "\">" + verdict(m) + "</span></p>\n";
   out += facts_table(m, {{"Scenario", "context.scenario", ""},
                          {"Controller", "run.controller", ""},
                          {"Task", "run.task", ""},
@@ -697,7 +704,7 @@ std::string report_html(const ReportPage& page, ReportStats* stats_out) {
 
   std::string out = detail::page_open(title, kPlayerCss);
   out += "<main>\n<header><h1>" + esc(title) + "</h1><span class=\"badge " +
-         (passed ? "pass" : "fail") + "\">" + (passed ? "PASS" : "FAIL") + "</span></header>\n";
+         (passed ? "pass" : "fail") + "\">" + verdict(m) + "</span></header>\n";
   out += "<p class=\"note\">Scenario <strong id=\"scenario-name\">" + esc(scenario) +
          "</strong>, controller <strong>" + esc(string_at(m, "run.controller", "?")) +
          "</strong>, task <strong>" + esc(string_at(m, "run.task", "?")) + "</strong>.</p>\n";

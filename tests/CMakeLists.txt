@@ -48,6 +48,11 @@ if(NOT SKELARM_ENGINE_ONLY)
   if(TARGET skelarm_cli_tests)
     target_compile_definitions(skelarm_cli_tests PRIVATE SKELARM_BINARY="$<TARGET_FILE:skelarm>")
     add_dependencies(skelarm_cli_tests skelarm)
+    # The hostile-input suite (every test case tagged [hostile]) as one ctest entry labelled
+    # "hostile", so CI runs it as its own stage: ctest -L hostile. Catch2 v2's test discovery
+    # cannot turn tags into labels itself. --warn NoTests: a filter that matches nothing fails.
+    add_test(NAME "cli:hostile" COMMAND skelarm_cli_tests "[hostile]" --warn NoTests)
+    set_tests_properties("cli:hostile" PROPERTIES LABELS hostile SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endif()
 endif()
 

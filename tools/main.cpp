@@ -1,10 +1,16 @@
 // skelarm — the command-line interface: subcommands wire io → engine → JSON on stdout.
 //
-// Exit codes (DESIGN.md): 0 success; 1 finished but failed (an IK solve that did not succeed);
-// 2 bad input or usage; 3 an output could not be written. Every error is one line on stderr.
+// Exit codes (exit_codes.hpp, DESIGN.md): 0 success; 1 finished but failed; 2 bad input or
+// usage; 3 an output could not be written; 4 internal error; 130/143 SIGINT/SIGTERM. Every error
+// is one line on stderr.
+
+#if __has_include(<malloc.h>)
+#include <malloc.h>  // mallopt (glibc)
+#endif
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <optional>
@@ -13,23 +19,17 @@
 
 #include "cli_values.hpp"
 #include "commands.hpp"
-#include "engine/io/input_error.hpp"
-#include "engine/io/output_folder.hpp"
 #include "engine/io/printable.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/model/arm_model.hpp"
 #include "engine/model/ik.hpp"
+#include "exit_codes.hpp"
 #include "run_command.hpp"
 #include "run_subcommands.hpp"
 
 namespace skelarm::cli {
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitOutput = 3;
 
 std::string one_line(std::string s) {
   for (char& c : s)
@@ -133,8 +133,8 @@ void describe_program(CLI::App& app) {
       "  skelarm render out/reach/run.sklog.npz --fps 500 --video out/reach/reach.mp4\n"
       "  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
-      "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n"
-      "Exit codes: 0 success, 1 finished but failed, 2 bad input or usage, 3 output not written.");
+      "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n" +
+      std::string(exit_code_help()));
 }
 
 CLI::App* add_inspect(CLI::App& app, InspectArgs& ia) {
@@ -228,31 +228,18 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace skelarm;
+#if defined(M_ARENA_MAX)
+  // glibc reserves 64 MB of address space per malloc arena, one arena per thread that allocates
+  // up to 8 per core: the encoder pool and Mesa's threads then pass a CI job's `ulimit -v`
+  // (512 MB) on a 100 MB rendering. Two arenas keep the reservation small (no measurable cost
+  // to the render time); MALLOC_ARENA_MAX in the environment still decides when set.
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, 2);
+#endif
   try {
     return cli::run(argc, argv);
-  } catch (const io::InputError& e) {
-    cli::print_error(e.what());
-    return cli::kExitBadInput;
-  } catch (const io::OutputRefused& e) {
-    cli::print_error(std::string("--out ") + e.what());
-    return cli::kExitBadInput;
-  } catch (const cli::OutputError& e) {
-    cli::print_error(e.what());
-    return cli::kExitOutput;
-  } catch (const cli::Interrupted& e) {
-    cli::print_error(e.what());
-    return 130;
-  } catch (const std::filesystem::filesystem_error& e) {
-    cli::print_error(e.what());
-    return cli::kExitOutput;
-  } catch (const cli::UsageError& e) {
-    cli::print_error(e.what());
-    return cli::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    cli::print_error(e.what());
-    return cli::kExitBadInput;
-  } catch (const std::exception& e) {
-    cli::print_error(std::string("internal error: ") + e.what());
-    return cli::kExitFailed;
+  } catch (...) {
+    const cli::ExitReport report = cli::exit_report(std::current_exception());
+    cli::print_error(report.message);
+    return report.code;
   }
 }

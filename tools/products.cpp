@@ -74,13 +74,14 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
   in.tau_max = facts.tau_max;
   render::RenderOptions ro = settings;
   const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
-  if (show)
-    ro.progress = [&](long k, long total) {
-      if (k % 10 == 0 || k == total)
-        std::fprintf(stderr, "\r%srendering %ld/%ld frames", options.progress_label.c_str(), k,
-                     total);
-      if (k == total) std::fputc('\n', stderr);
-    };
+  ro.progress = [&](long k, long total) {
+    throw_if_interrupted();  // after every frame: a signal stops the frame loop at once
+    if (!show) return;
+    if (k % 10 == 0 || k == total)
+      std::fprintf(stderr, "\r%srendering %ld/%ld frames", options.progress_label.c_str(), k,
+                   total);
+    if (k == total) std::fputc('\n', stderr);
+  };
   const render::RenderResult r = render::render_run(in, ro, dir);
   outcome.renderer = r.renderer;
   outcome.frames = r.frames;
@@ -125,6 +126,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     render_pictures(loaded, log, facts, settings, options, dir, outcome);
     wall["render"] = seconds_since(start);
   }
+  throw_if_interrupted();
   if (options.report) {
     const auto start = std::chrono::steady_clock::now();
     report::ReportRequest request{

@@ -56,6 +56,22 @@ bool stderr_is_terminal() {
 
 }  // namespace
 
+Interrupted::Interrupted(int sig)
+    : std::runtime_error(std::string("interrupted by ") +
+                         (sig == SIGINT    ? "SIGINT"
+                          : sig == SIGTERM ? "SIGTERM"
+                                           : "a signal") +
+                         ": the unfinished output was removed"),
+      signal_(sig) {}
+
+int interrupt_signal() noexcept {
+  return g_interrupted.load();
+}
+
+void throw_if_interrupted() {
+  if (const int sig = g_interrupted.load()) throw Interrupted(sig);
+}
+
 void install_interrupt_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -140,8 +156,7 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
   const bool show = !options.quiet && stderr_is_terminal();
   const auto start = std::chrono::steady_clock::now();
   built.options.progress = [&](long k, long steps) {
-    if (int sig = g_interrupted.load())
-      throw Interrupted("interrupted by signal " + std::to_string(sig));
+    throw_if_interrupted();
     if (!show) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -179,13 +194,18 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
     throw;
   } catch (const Interrupted&) {
     throw;
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {  // a file, ffmpeg, GL: the output could not be written
+    throw_if_interrupted();                 // e.g. ffmpeg stopped by the same Ctrl-C
     throw OutputError(e.what());
-  }
+  }  // anything else (bad_alloc, a logic_error) is an internal error: exit 4
 }
 
-std::string failure_text(const ProductOutcome& p) {
-  std::string text;
+// " (N thresholds FAILED)" and one line per failure; empty when no threshold failed (a run
+// that fails only by diverging says so by its "DIVERGED" note alone).
+std::string failed_thresholds_text(const ProductOutcome& p) {
+  if (p.failures.empty()) return {};
+  std::string text = " (" + std::to_string(p.failures.size()) + " threshold" +
+                     (p.failures.size() == 1 ? "" : "s") + " FAILED)";
   for (const std::string& f : p.failures)
     text += "\n  FAILED " + f;
   return text;
@@ -200,6 +220,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   RunOutcome outcome;
   std::string reason;
   StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason);
+  throw_if_interrupted();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -215,6 +236,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   const ProductOutcome p =
       staged_products(loaded, log, staging.path(), products,
                       {{"load", options.load_seconds}, {"simulate", wall}}, "run.sklog.npz");
+  throw_if_interrupted();  // the last moment a signal keeps the previous folder
   staging.commit();
 
   std::ostringstream os;
@@ -244,8 +266,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
     outcome.exit_code = 1;
   }
   if (!p.passed) {
-    os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")
-       << " FAILED)" << failure_text(p);
+    os << failed_thresholds_text(p);  // a diverged run fails without a failed threshold
     outcome.exit_code = 1;
   }
   outcome.summary = os.str();
@@ -271,6 +292,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   options.images_dir = out;
   const ProductOutcome p =
       staged_products(loaded, log, staging.path(), options, {{"load", load}}, log_file.string());
+  throw_if_interrupted();
   staging.commit_into();
 
   RunOutcome outcome;
@@ -289,8 +311,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
     if (products.report) outcome.exit_code = 1;
   }
   if (products.report && !p.passed) {
-    os << " (" << p.failures.size() << " threshold" << (p.failures.size() == 1 ? "" : "s")
-       << " FAILED)" << failure_text(p);
+    os << failed_thresholds_text(p);
     outcome.exit_code = 1;
   }
   outcome.summary = os.str();

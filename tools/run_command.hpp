@@ -17,10 +17,25 @@
 
 namespace skelarm::cli {
 
-/// A run stopped by SIGINT/SIGTERM (exit code 130); nothing of it is left on disk.
-struct Interrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
+/// A run stopped by SIGINT or SIGTERM (exit code 128 + the signal: 130, 143); nothing of it is
+/// left on disk and any previous output stays as it was.
+class Interrupted : public std::runtime_error {
+ public:
+  /// `sig` is the signal received.
+  explicit Interrupted(int sig);
+  /// The signal received (SIGINT, SIGTERM).
+  int signal() const noexcept { return signal_; }
+
+ private:
+  int signal_;
 };
+
+/// The SIGINT/SIGTERM received since install_interrupt_handlers, or 0.
+int interrupt_signal() noexcept;
+
+/// Throws Interrupted when a signal was received: called at every stage boundary and from the
+/// progress callbacks of the simulation and the frame loop.
+void throw_if_interrupted();
 
 /// The built-in default scenario (scenarios/reach.toml, compiled in).
 std::string_view default_scenario_text();
@@ -102,7 +117,8 @@ BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* wa
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
                                 RunStatus* status, std::string* reason);
 
-/// Install SIGINT/SIGTERM handlers that make the next progress callback abort the run.
+/// Install SIGINT/SIGTERM handlers that make the next progress callback or stage boundary abort
+/// the run (throw_if_interrupted).
 void install_interrupt_handlers();
 
 }  // namespace skelarm::cli

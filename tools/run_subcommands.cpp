@@ -21,6 +21,7 @@
 #include "engine/io/output_folder.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "exit_codes.hpp"
 #include "products.hpp"
 #include "report/batch.hpp"
 #include "run_command.hpp"
@@ -280,6 +281,13 @@ std::vector<LoadedScenario> load_batch(const std::vector<BatchJob>& jobs, const 
     o.controller = j.controller;
     loaded.push_back(load_for_run(j.scenario, o));
   }
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (report::is_batch_product_name(jobs[i].folder))
+      throw UsageError("batch: the run " + jobs[i].folder + " (from " +
+                       jobs[i].scenario.filename().string() +
+                       ") would have the name of the batch's own " + jobs[i].folder +
+                       " (rename the scenario file)");
+  }
   for (std::size_t i = 0; i < jobs.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (jobs[i].folder == jobs[k].folder)
@@ -307,7 +315,7 @@ BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
                    .errors = std::vector<std::string>(jobs.size())};
   std::mutex print;
   auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+    for (std::size_t i; interrupt_signal() == 0 && (i = next.fetch_add(1)) < jobs.size();) {
       RunOptions o;
       o.out = fs::path(a.out) / jobs[i].folder;
       o.quiet = true;
@@ -320,12 +328,10 @@ BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
         ++done;
         if (!a.quiet || r.exit_code != 0)
           std::cerr << "[" << done << "/" << jobs.size() << "] " << r.summary << '\n';
-      } catch (const OutputError& e) {
-        res.codes[i] = 3;
-        res.errors[i] = e.what();
-      } catch (const std::exception& e) {
-        res.codes[i] = 2;
-        res.errors[i] = e.what();
+      } catch (...) {
+        const ExitReport failure = exit_report(std::current_exception());
+        res.codes[i] = failure.code;
+        res.errors[i] = failure.message;
       }
     }
   };
@@ -373,6 +379,7 @@ int batch_command(const BatchArgs& a) {
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
   io::claim_folder(a.out, io::FolderKind::batch);
   const BatchResults res = run_batch(a, jobs, loaded, products);
+  throw_if_interrupted();  // an interrupted batch keeps its previous index.html and summary.json
   int code = 0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!res.errors[i].empty())

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ostream>
 #include <string>
+#include <string_view>
 
 #include "engine/base/text.hpp"
 
@@ -16,9 +17,20 @@ std::string column_name(const ChannelInfo& c, int j) {
   return c.name + "." + (k < c.columns.size() ? c.columns[k] : std::to_string(j + 1));
 }
 
-// CSV field quoting per RFC 4180 (names come from files).
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+// Whether a spreadsheet would take a text cell starting like `s` for a formula (the OWASP
+// CSV-injection list: = + - @ tab carriage return).
+bool starts_formula(const std::string& s) {
+  return !s.empty() && std::string_view("=+-@\t\r").find(s.front()) != std::string_view::npos;
+}
+
+// A text cell (names come from files): a would-be formula is prefixed with ' and quoted, as
+// OWASP advises, then quoting per RFC 4180. Number cells never pass through here: -0.5 stays a
+// number.
+std::string csv_field(const std::string& text) {
+  std::string s;
+  if (starts_formula(text)) s = '\'';
+  s += text;
+  if (!starts_formula(text) && s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s)
     q += c == '"' ? std::string("\"\"") : std::string(1, c);

@@ -296,7 +296,15 @@ TEST_CASE("the summary shows the verdict, thresholds and headline figures", "[ht
   m["endpoint"]["final_error"] = nullptr;
   m["unavailable"]["endpoint.final_error"] = "the run diverged";
   const std::string bad = report_html(page_for(dir, m));
-  CHECK(bad.find("<span id=\"overall\" class=\"badge big fail\">FAIL</span>") != std::string::npos);
+  // Diverged, whatever the thresholds say: the badge names it, as the batch index does.
+  CHECK(bad.find("<span id=\"overall\" class=\"badge big fail\">DIVERGED</span>") !=
+        std::string::npos);
+  Json failed = m;  // the same failed threshold without the divergence: FAIL
+  failed["run"]["status"] = "ok";
+  failed["run"]["diverged"] = false;
+  CHECK(report_html(page_for(dir, failed))
+            .find("<span id=\"overall\" class=\"badge big fail\">FAIL</span>") !=
+        std::string::npos);
   CHECK(bad.find("The simulation diverged at t = 0.734 s: state is not finite.") !=
         std::string::npos);
   CHECK(count(bad, "<tr class=\"fail\">") == 1);

@@ -3,12 +3,18 @@
 
 #include "engine/io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "scenario_test_support.hpp"
@@ -70,7 +76,7 @@ TEST_CASE("write_file_atomically replaces an existing file", "[io][atomic]") {
 
 TEST_CASE("a failed write leaves the target as it was and no temporary", "[io][atomic]") {
   TempDir dir("atomic");
-  SECTION("the target is a folder: the rename fails after the temporary was written") {
+  SECTION("the target is a folder: refused, nothing written") {
     const fs::path target = dir.path() / "folder";
     fs::create_directory(target);
     skelarm::test::write_text(target / "inside.txt", "kept");
@@ -117,4 +123,89 @@ TEST_CASE("write_file_atomically creates files rw for everyone, less the umask",
   }
   CHECK((fs::status(file).permissions() & fs::perms::all) ==
         (fs::perms::owner_read | fs::perms::owner_write));
+}
+
+TEST_CASE("a FIFO is written through, never replaced by a regular file", "[io][atomic]") {
+  TempDir dir("atomic");
+  const fs::path fifo = dir.path() / "pipe.csv";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  SECTION("a reader gets the bytes") {
+    std::string got;
+    std::thread reader([&] {
+      std::ifstream in(fifo, std::ios::binary);
+      got.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    });
+    // The reader may not have opened its end yet: the write is refused until it has.
+    bool written = false;
+    for (int attempt = 0; attempt < 500 && !written; ++attempt) {
+      try {
+        write_file_atomically(fifo, std::string_view("a,b\n1,2\n"), "the export");
+        written = true;
+      } catch (const std::runtime_error&) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    reader.join();
+    CHECK(written);
+    CHECK(got == "a,b\n1,2\n");
+  }
+  SECTION("without a reader: an error at once, not a wait") {
+    try {
+      write_file_atomically(fifo, std::string_view("x"), "the export");
+      FAIL("no error");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()).find("no process has this FIFO open for reading") !=
+            std::string::npos);
+    }
+  }
+  CHECK(fs::is_fifo(fs::symlink_status(fifo)));
+  CHECK(entries(dir.path()) == std::vector<std::string>{"pipe.csv"});
+}
+
+TEST_CASE("a character device is written through: /dev/null stays a device", "[io][atomic]") {
+  write_file_atomically("/dev/null", std::string_view("discarded"), "the export");
+  CHECK(fs::is_character_file(fs::symlink_status("/dev/null")));
+}
+
+TEST_CASE("a symbolic link is followed inside its folder and refused out of it", "[io][atomic]") {
+  TempDir dir("atomic");
+  fs::create_directories(dir.path() / "out/data");
+  fs::create_directories(dir.path() / "elsewhere");
+  skelarm::test::write_text(dir.path() / "out/data/kept.csv", "old");
+  skelarm::test::write_text(dir.path() / "elsewhere/secret.txt", "secret");
+  SECTION("a link to a file below its folder: that file is replaced, the link stays") {
+    fs::create_symlink("data/kept.csv", dir.path() / "out/latest.csv");
+    write_file_atomically(dir.path() / "out/latest.csv", std::string_view("new"), "the export");
+    CHECK(fs::is_symlink(fs::symlink_status(dir.path() / "out/latest.csv")));
+    CHECK(read_text(dir.path() / "out/data/kept.csv") == "new");
+    CHECK(entries(dir.path() / "out/data") == std::vector<std::string>{"kept.csv"});
+  }
+  SECTION("a dangling link below its folder: the file it names is created") {
+    fs::create_symlink("data/new.csv", dir.path() / "out/next.csv");
+    write_file_atomically(dir.path() / "out/next.csv", std::string_view("made"), "the export");
+    CHECK(fs::is_symlink(fs::symlink_status(dir.path() / "out/next.csv")));
+    CHECK(read_text(dir.path() / "out/data/new.csv") == "made");
+  }
+  SECTION("a link out of its folder, relative or absolute: refused, nothing changed") {
+    fs::create_symlink("../elsewhere/secret.txt", dir.path() / "out/up.csv");
+    fs::create_symlink(dir.path() / "elsewhere/secret.txt", dir.path() / "out/abs.csv");
+    for (const char* name : {"up.csv", "abs.csv"}) {
+      INFO(name);
+      try {
+        write_file_atomically(dir.path() / "out" / name, std::string_view("owned"), "the export");
+        FAIL("no error");
+      } catch (const std::runtime_error& e) {
+        CHECK(std::string(e.what()).find("outside the link's own folder") != std::string::npos);
+      }
+      CHECK(fs::is_symlink(fs::symlink_status(dir.path() / "out" / name)));
+    }
+    CHECK(read_text(dir.path() / "elsewhere/secret.txt") == "secret");
+    CHECK(entries(dir.path() / "elsewhere") == std::vector<std::string>{"secret.txt"});
+  }
+  SECTION("a loop of links: an error") {
+    fs::create_symlink("b", dir.path() / "out/a");
+    fs::create_symlink("a", dir.path() / "out/b");
+    CHECK_THROWS(write_file_atomically(dir.path() / "out/a", std::string_view("x"), "text"));
+    CHECK(fs::is_symlink(fs::symlink_status(dir.path() / "out/a")));
+  }
 }

@@ -118,3 +118,33 @@ TEST_CASE("export_json: non-finite values are null and counted", "[io][export]")
 }
 )");
 }
+
+TEST_CASE("export_csv: a name that would start a spreadsheet formula is text, numbers stay numbers",
+          "[io][export]") {
+  StateLog log;
+  const int eq = log.add_channel(
+      ChannelInfo{.name = "=HYPERLINK(\"x\")", .width = 0, .unit = "", .label = "", .columns = {}});
+  const int v = log.add_channel(
+      ChannelInfo{.name = "v", .width = 2, .unit = "", .label = "", .columns = {"a", "b"}});
+  const int at = log.add_channel(
+      ChannelInfo{.name = "@sum", .width = 0, .unit = "", .label = "", .columns = {}});
+  const int plus = log.add_channel(
+      ChannelInfo{.name = "+1", .width = 0, .unit = "", .label = "", .columns = {}});
+  const int minus = log.add_channel(
+      ChannelInfo{.name = "-2", .width = 0, .unit = "", .label = "", .columns = {}});
+  const int tab = log.add_channel(
+      ChannelInfo{.name = "\tcmd", .width = 0, .unit = "", .label = "", .columns = {}});
+  const int cr = log.add_channel(
+      ChannelInfo{.name = "\rcmd", .width = 0, .unit = "", .label = "", .columns = {}});
+  log.begin_frame(0.0);
+  log.set(eq, -0.5);
+  log.set(v, Eigen::Vector2d(-1.25, 2.0));
+  log.set(at, -3.0);
+  log.set(plus, 4.0);
+  log.set(minus, -5.0);
+  log.set(tab, 6.0);
+  log.set(cr, 7.0);
+  CHECK(csv(log) ==
+        "time,\"'=HYPERLINK(\"\"x\"\")\",v.a,v.b,\"'@sum\",\"'+1\",\"'-2\",\"'\tcmd\",\"'\rcmd\"\n"
+        "0,-0.5,-1.25,2,-3,4,-5,6,7\n");
+}
