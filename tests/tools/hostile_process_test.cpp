@@ -54,6 +54,16 @@ fs::path sandbox(const std::string& name,
   return root;
 }
 
+/// A sandbox (as `sandbox`) with reach.toml run into r/ (no pictures).
+fs::path sandbox_with_run(const std::string& name,
+                          const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+  const fs::path root = sandbox(name, edits);
+  REQUIRE(
+      run_bounded({"run", "reach.toml", "--out", "r", "--no-render", "--quiet"}, root).exit_code ==
+      0);
+  return root;
+}
+
 /// A run of `args` sent `sig` once `delay_s` have passed, with how long it took to exit after
 /// the signal.
 struct Interrupted {
@@ -91,12 +101,8 @@ void check_interrupted(const Interrupted& r, int sig, const fs::path& root,
   CHECK(changed_entries(before, snapshot(root)).empty());
 }
 
-/// A first run of reach.toml into `root`/r without pictures; false (the test skipped) when the
-/// pictures cannot be drawn here because no GL context can be made.
-bool prepare_run(const fs::path& root) {
-  REQUIRE(
-      run_bounded({"run", "reach.toml", "--out", "r", "--no-render", "--quiet"}, root).exit_code ==
-      0);
+/// Whether pictures can be drawn here; false (the test skipped) when no GL context can be made.
+bool can_render(const fs::path& root) {
   const BoundedResult probe =
       run_bounded({"render", "r/run.sklog.npz", "--out", "probe", "--no-frames", "--quiet"}, root);
   if (probe.exit_code != 0) {
@@ -114,10 +120,7 @@ const std::pair<int, const char*> kSignals[] = {{SIGINT, "SIGINT"}, {SIGTERM, "S
 TEST_CASE("hostile: a signal during the simulation stops it within a second, old output kept",
           "[cli][hostile][signal]") {
   // 10^6 steps take seconds: the signal arrives mid-simulation.
-  const fs::path root = sandbox("sim", {{"duration = 2.0", "duration = 2000.0"}});
-  REQUIRE(
-      run_bounded({"run", "reach.toml", "--out", "r", "--no-render", "--quiet"}, root).exit_code ==
-      0);
+  const fs::path root = sandbox_with_run("sim", {{"duration = 2.0", "duration = 2000.0"}});
   const auto before = snapshot(root);
   for (const auto& [sig, name] : kSignals) {
     INFO(name);
@@ -129,8 +132,8 @@ TEST_CASE("hostile: a signal during the simulation stops it within a second, old
 
 TEST_CASE("hostile: a signal in the frame loop of run and render stops it, old output kept",
           "[cli][hostile][signal]") {
-  const fs::path root = sandbox("frames");
-  if (!prepare_run(root)) return;
+  const fs::path root = sandbox_with_run("frames");
+  if (!can_render(root)) return;
   const auto before = snapshot(root);
   for (const auto& [sig, name] : kSignals)
     for (const double delay : {0.3, 1.2}) {
@@ -146,8 +149,8 @@ TEST_CASE("hostile: a signal in the frame loop of run and render stops it, old o
 
 TEST_CASE("hostile: a signal while ffmpeg encodes stops ffmpeg too and leaves no video",
           "[cli][hostile][signal]") {
-  const fs::path root = sandbox("video");
-  if (!prepare_run(root)) return;
+  const fs::path root = sandbox_with_run("video");
+  if (!can_render(root)) return;
   if (!fs::exists("/usr/bin/ffmpeg")) {
     SKELARM_SKIP("ffmpeg is not installed: the video stage is not tested");
     return;
@@ -164,8 +167,8 @@ TEST_CASE("hostile: a signal while ffmpeg encodes stops ffmpeg too and leaves no
 
 TEST_CASE("hostile: an interrupted batch stops its workers and keeps index.html, summary.json",
           "[cli][hostile][signal][batch]") {
-  const fs::path root = sandbox("batch");
-  if (!prepare_run(root)) return;
+  const fs::path root = sandbox_with_run("batch");
+  if (!can_render(root)) return;
   std::ofstream(root / "pd.toml") << "[controller]\ntype = \"joint_pd\"\n";
   std::ofstream(root / "ct.toml") << "[controller]\ntype = \"computed_torque\"\n";
   const std::vector<std::string> batch{"batch",        "reach.toml", "--controller", "pd.toml",
@@ -189,8 +192,8 @@ TEST_CASE("hostile: a rendering batch under a 512 MB address space ends with an 
           "[cli][hostile][batch]") {
   // Two GL contexts and their encoder threads may not fit: a thread that cannot start is an
   // error of that run (exit 3 at worst), never an abort of the whole process.
-  const fs::path root = sandbox("batch_memory");
-  if (!prepare_run(root)) return;
+  const fs::path root = sandbox_with_run("batch_memory");
+  if (!can_render(root)) return;
   std::ofstream(root / "pd.toml") << "[controller]\ntype = \"joint_pd\"\n";
   const BoundedResult r =
       run_bounded({"batch", "reach.toml", "--controller", "pd.toml", "--controller", "reach.toml",
@@ -230,10 +233,7 @@ TEST_CASE("hostile: exit codes: 1 finished but failed, 4 internal error, both in
 
 TEST_CASE("hostile: single-file outputs write through FIFOs and devices, never rename over them",
           "[cli][hostile][single-file]") {
-  const fs::path root = sandbox("single");
-  REQUIRE(
-      run_bounded({"run", "reach.toml", "--out", "r", "--no-render", "--quiet"}, root).exit_code ==
-      0);
+  const fs::path root = sandbox_with_run("single");
   std::ofstream(root / "notes.txt") << "keep me\n";
   const fs::path fifo = root / "pipe.out";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -290,10 +290,7 @@ TEST_CASE("hostile: single-file outputs write through FIFOs and devices, never r
 
 TEST_CASE("hostile: a symbolic link output is followed inside its folder, refused out of it",
           "[cli][hostile][single-file]") {
-  const fs::path root = sandbox("links");
-  REQUIRE(
-      run_bounded({"run", "reach.toml", "--out", "r", "--no-render", "--quiet"}, root).exit_code ==
-      0);
+  const fs::path root = sandbox_with_run("links");
   fs::create_directories(root / "exports/data");
   fs::create_directories(root / "home");
   std::ofstream(root / "home/.bashrc") << "alias ls=ls\n";
