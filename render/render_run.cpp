@@ -222,6 +222,13 @@ void check_request(const RenderInput& input, const RenderOptions& options) {
     throw std::invalid_argument("image size must be positive, got " +
                                 std::to_string(options.width) + "x" +
                                 std::to_string(options.height));
+  // The video lands by a rename: it may replace a regular file, never a link, FIFO or device.
+  struct stat st {};
+  if (options.video && ::lstat(options.video->c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw std::runtime_error(
+        options.video->string() +
+        ": is not a regular file (a symbolic link, FIFO, device or folder): the video is written "
+        "only to a new path or over a regular file");
   if (options.video && !on_path("ffmpeg"))
     throw std::runtime_error(
         "--video needs the ffmpeg program (Debian package ffmpeg), which is not installed");

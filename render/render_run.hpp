@@ -39,7 +39,8 @@ struct RenderResult {
 };
 
 /// Render everything into `out` (frames/, path.png, plots/). Throws GlUnavailable when no GL
-/// context can be created, std::runtime_error when a file cannot be written or ffmpeg fails.
+/// context can be created, std::runtime_error when a file cannot be written or ffmpeg fails, or
+/// (before any work) when the video path holds something other than a regular file.
 RenderResult render_run(const RenderInput& input, const RenderOptions& options,
                         const std::filesystem::path& out);
 

@@ -214,7 +214,9 @@ TEST_CASE("hostile: exit codes: 1 finished but failed, 4 internal error, both in
   CHECK_THAT(help.out, Contains("1 finished but failed") && Contains("4 internal error") &&
                            Contains("130 / 143 stopped by SIGINT / SIGTERM"));
   if (skelarm::test::under_asan()) {
-    SKELARM_SKIP("an address-space limit cannot apply under AddressSanitizer");
+    // Not a missing fixture but a build that cannot take the limit (ASan reserves terabytes);
+    // the Release stage of CI runs this part.
+    WARN("the internal-error case needs an address-space limit, which AddressSanitizer excludes");
     return;
   }
   // Out of memory is no input error and no output error: in an address space that just holds
@@ -321,6 +323,27 @@ TEST_CASE("hostile: a symbolic link output is followed inside its folder, refuse
                             Contains("outside the link's own folder"));
   }
   CHECK(changed_entries(kept, snapshot(root)).empty());
+}
+
+TEST_CASE("hostile: --video never renames over a link, FIFO or device",
+          "[cli][hostile][single-file]") {
+  const fs::path root = sandbox_with_run("video_target");
+  std::ofstream(root / "notes.txt") << "keep me\n";
+  fs::create_symlink("notes.txt", root / "link.mp4");
+  REQUIRE(::mkfifo((root / "pipe.mp4").c_str(), 0600) == 0);
+  const auto before = snapshot(root);
+  for (const std::string& video : {"link.mp4", "pipe.mp4", "/dev/null"}) {
+    INFO(video);
+    const BoundedResult r =
+        run_bounded({"render", "r/run.sklog.npz", "--out", "v", "--video", video, "--quiet"}, root);
+    INFO("stderr: " << r.err);
+    CHECK(r.exit_code == 3);
+    CHECK_THAT(r.err, Contains("is not a regular file"));
+  }
+  CHECK(fs::is_symlink(fs::symlink_status(root / "link.mp4")));
+  CHECK(fs::is_fifo(fs::symlink_status(root / "pipe.mp4")));
+  CHECK(fs::is_character_file(fs::symlink_status("/dev/null")));
+  CHECK(changed_entries(before, snapshot(root)).empty());
 }
 
 TEST_CASE("hostile: a diverged run says diverged, not \"0 thresholds FAILED\"",
