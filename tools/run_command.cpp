@@ -32,8 +32,14 @@ namespace {
 
 std::atomic<int> g_interrupted{0};
 
+// The first signal asks for a clean stop at the next check. A second one ends the process at
+// once (the default action): the way out of a call that never returns, such as a write through
+// to a FIFO whose reader stopped reading.
 extern "C" void on_signal(int sig) {
-  g_interrupted.store(sig);
+  if (g_interrupted.exchange(sig) != 0) {
+    std::signal(sig, SIG_DFL);  // both async-signal-safe
+    std::raise(sig);
+  }
 }
 
 MetaValue provenance() {
@@ -195,7 +201,7 @@ ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log
   } catch (const Interrupted&) {
     throw;
   } catch (const std::runtime_error& e) {  // a file, ffmpeg, GL: the output could not be written
-    throw_if_interrupted();                 // e.g. ffmpeg stopped by the same Ctrl-C
+    throw_if_interrupted();                // e.g. ffmpeg stopped by the same Ctrl-C
     throw OutputError(e.what());
   }  // anything else (bad_alloc, a logic_error) is an internal error: exit 4
 }

@@ -325,6 +325,29 @@ TEST_CASE("hostile: a symbolic link output is followed inside its folder, refuse
   CHECK(changed_entries(kept, snapshot(root)).empty());
 }
 
+TEST_CASE("hostile: a second signal ends a write to a FIFO whose reader stopped reading",
+          "[cli][hostile][signal][single-file]") {
+  const fs::path root = sandbox_with_run("stalled_fifo");
+  const fs::path fifo = root / "stalled.csv";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // open, never read
+  REQUIRE(reader >= 0);
+  const BoundedResult r =
+      run_bounded({"export", "r/run.sklog.npz", "--format", "csv", "-o", "stalled.csv"}, root,
+                  Bounds{.seconds = 10.0}, [](pid_t child) {
+                    // The CSV is larger than the pipe's buffer: the write blocks.
+                    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+                    ::kill(child, SIGINT);  // a clean stop cannot come: the write never returns
+                    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+                    ::kill(child, SIGINT);
+                  });
+  ::close(reader);
+  CHECK_FALSE(r.timed_out);
+  CHECK(r.signal == SIGINT);
+  CHECK(r.seconds < 2.0);
+  CHECK(fs::is_fifo(fs::symlink_status(fifo)));
+}
+
 TEST_CASE("hostile: --video never renames over a link, FIFO or device",
           "[cli][hostile][single-file]") {
   const fs::path root = sandbox_with_run("video_target");
