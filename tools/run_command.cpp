@@ -124,8 +124,10 @@ LoadedScenario scenario_from_log(const StateLog& log, const fs::path& log_file,
 BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* warnings) {
   const Scenario& s = loaded.scenario;
   std::optional<StateLog> recording;
-  if (recording_file(s.task))
+  if (recording_file(s.task)) {
     recording = io::read_state_log(io::resolve_task_file(s, loaded.directory));
+    check_recording(s, *recording);
+  }
   const RunSpec spec = to_run_spec(s, warnings);
   return build_run(spec, recording ? &*recording : nullptr);
 }

@@ -35,10 +35,11 @@ struct ToEngineTask {
   }
   RunTask operator()(const PeriodicCurveTask& t) const { return task(t); }
   RunTask operator()(const TrajectoryTrackingTaskSpec& t) const {
-    return task(TrajectoryTrackingTask{.interpolator = t.interpolator, .to_joints = t.to_joints});
+    return task(TrajectoryTrackingTask{
+        .interpolator = t.interpolator, .to_joints = t.to_joints, .filter = t.filter});
   }
   RunTask operator()(const JointTrajectoryTrackingTaskSpec& t) const {
-    return task(JointTrajectoryTrackingTask{.interpolator = t.interpolator});
+    return task(JointTrajectoryTrackingTask{.interpolator = t.interpolator, .filter = t.filter});
   }
   RunTask operator()(const JointReachingTaskSpec& t) const {
     return task(JointReachingTask{.q_target = radians(t.q_target_deg), .schedule = t.schedule});
@@ -142,6 +143,83 @@ std::optional<TargetSpec> active_target(const Scenario& s) {
   return std::nullopt;
 }
 
+namespace {
+
+/// Fails at `place`, or names `key` when the place is empty (a scenario built in code).
+[[noreturn]] void fail_at(const io::SourceLocation& place, const char* key,
+                          const std::string& why) {
+  if (place.key_path.empty()) throw io::InputError("", 0, 0, key, why);
+  place.fail(why);
+}
+
+/// The checks of check_recording for one tracking task, `channel` having `width` columns.
+void check_recorded_channel(const StateLog& log, const char* channel, std::size_t width,
+                            const char* what, const RecordingKeyPlaces& at) {
+  const std::size_t n = log.frames();
+  if (n < 2)
+    fail_at(at.file, "task.file",
+            "the recording has " + std::to_string(n) + (n == 1 ? " sample" : " samples") +
+                "; a tracking task needs at least 2");
+  const int c = log.find(channel);
+  if (c < 0)
+    fail_at(at.file, "task.file", "the recording has no '" + std::string(channel) + "' channel");
+  const auto columns = static_cast<std::size_t>(std::max(log.info(c).width, 1));
+  if (columns != width)
+    fail_at(at.file, "task.file",
+            "the recording's '" + std::string(channel) + "' channel has " +
+                std::to_string(columns) + " columns, expected " + std::to_string(width) + " (" +
+                what + ")");
+}
+
+/// The filter against the recording's length and mean spacing (s).
+void check_filter(const FilterSpec& filter, std::size_t samples, double spacing,
+                  const RecordingKeyPlaces& at) {
+  const double nyquist = 0.5 / spacing;
+  const auto cutoff = [&](double hz) {
+    if (!(hz < nyquist))
+      fail_at(at.cutoff_hz, "task.filter.cutoff_hz",
+              "expected a cutoff below the recording's Nyquist frequency " +
+                  format_number(nyquist) + " Hz (a sample every " + format_number(spacing) +
+                  " s), got " + format_number(hz));
+  };
+  const auto window = [&](int w) {
+    if (static_cast<std::size_t>(w) > samples)
+      fail_at(at.window, "task.filter.window",
+              "expected a window of at most the recording's " + std::to_string(samples) +
+                  " samples, got " + std::to_string(w));
+  };
+  if (const auto* f = std::get_if<LowpassFilter>(&filter)) cutoff(f->cutoff_hz);
+  if (const auto* f = std::get_if<ButterworthFilter>(&filter)) {
+    cutoff(f->cutoff_hz);
+    if (3 * static_cast<long long>(f->order) >= static_cast<long long>(samples))
+      fail_at(at.order.key_path.empty() ? at.filter : at.order, "task.filter.order",
+              "expected an order below a third of the recording's " + std::to_string(samples) +
+                  " samples (3·order are padded at each end), got " + std::to_string(f->order));
+  }
+  if (const auto* f = std::get_if<MovingAverageFilter>(&filter)) window(f->window);
+  if (const auto* f = std::get_if<SavgolFilter>(&filter)) window(f->window);
+  try {
+    validate(filter, spacing, static_cast<Eigen::Index>(samples));
+  } catch (const std::invalid_argument& e) {
+    fail_at(at.filter, "task.filter", e.what());
+  }
+}
+
+}  // namespace
+
+void check_recording(const Scenario& s, const StateLog& recording) {
+  const std::size_t dof = s.skeleton.links.size();
+  const auto check = [&](const char* channel, std::size_t width, const char* what,
+                         const FilterSpec& filter, const RecordingKeyPlaces& at) {
+    check_recorded_channel(recording, channel, width, what, at);
+    check_filter(filter, recording.frames(), mean_sample_spacing(recording.time()), at);
+  };
+  if (const auto* t = std::get_if<TrajectoryTrackingTaskSpec>(&s.task.settings))
+    check("tip", 2, "x, y", t->filter, t->places);
+  if (const auto* t = std::get_if<JointTrajectoryTrackingTaskSpec>(&s.task.settings))
+    check("q", dof, "one per joint of the arm", t->filter, t->places);
+}
+
 RunSpec to_run_spec(const Scenario& s, std::vector<std::string>* warnings) {
   ArmModel arm = build_arm(s);
   RobotState initial = build_initial_state(s, arm, warnings);
@@ -155,10 +233,12 @@ RunSpec to_run_spec(const Scenario& s, std::vector<std::string>* warnings) {
 }
 
 BuiltRun build_run(const Scenario& s, const StateLog* recording) {
+  if (recording) check_recording(s, *recording);
   return build_run(to_run_spec(s), recording);
 }
 
 ControlledRun run_scenario(const Scenario& s, const StateLog* recording) {
+  if (recording) check_recording(s, *recording);
   return simulate_run(to_run_spec(s), recording);
 }
 

@@ -79,11 +79,25 @@ struct MultiTargetReachingTaskSpec {
   bool operator==(const MultiTargetReachingTaskSpec&) const = default;
 };
 
+/// Where a tracking task's recording-dependent keys were read, for the checks made once the
+/// recording is loaded (check_recording). Empty places when built in code; never compared.
+struct RecordingKeyPlaces {
+  io::SourceLocation file;       ///< task.file
+  io::SourceLocation filter;     ///< task.filter (the table)
+  io::SourceLocation cutoff_hz;  ///< task.filter.cutoff_hz
+  io::SourceLocation order;      ///< task.filter.order
+  io::SourceLocation window;     ///< task.filter.window
+  /// Places are not part of the scenario: two specs read from different files compare equal.
+  bool operator==(const RecordingKeyPlaces&) const { return true; }
+};
+
 /// Follow the endpoint path of a recording (a .sklog.npz).
 struct TrajectoryTrackingTaskSpec {
   std::string file;  ///< as written; relative to the scenario file's folder
   Interpolator interpolator{Interpolator::cubic_spline};
   TaskToJoints to_joints;
+  FilterSpec filter;  ///< smoothing of the recording (NoFilter: none, the file has no filter)
+  RecordingKeyPlaces places;
   bool operator==(const TrajectoryTrackingTaskSpec&) const = default;
 };
 
@@ -91,6 +105,8 @@ struct TrajectoryTrackingTaskSpec {
 struct JointTrajectoryTrackingTaskSpec {
   std::string file;  ///< as written; relative to the scenario file's folder
   Interpolator interpolator{Interpolator::cubic_spline};
+  FilterSpec filter;  ///< smoothing of the recording (NoFilter: none, the file has no filter)
+  RecordingKeyPlaces places;
   bool operator==(const JointTrajectoryTrackingTaskSpec&) const = default;
 };
 
@@ -193,6 +209,14 @@ std::optional<TargetSpec> active_target(const Scenario& s);
 /// noted in `warnings`), the task, controller and simulation settings. Throws
 /// std::invalid_argument naming the problem.
 RunSpec to_run_spec(const Scenario& s, std::vector<std::string>* warnings = nullptr);
+
+/// Checks the recording a tracking task names against the scenario, failing at the key that
+/// cannot hold (InputError "file:line:column: key: reason"): at task.file, fewer than 2 samples
+/// or a missing channel or one whose column count is not 2 (tip) / the arm's joints (q); at
+/// task.filter's keys, a cutoff at or above the Nyquist frequency of the recording's mean
+/// spacing, a window longer than the recording or a Butterworth padding (3·order) not shorter
+/// than it. Does nothing for other tasks.
+void check_recording(const Scenario& s, const StateLog& recording);
 
 /// build_run(to_run_spec(s), recording); `recording` is the log task.file names (the caller
 /// loads it).

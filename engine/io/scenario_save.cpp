@@ -140,9 +140,28 @@ void write_schedule(Writer& w, Schedule schedule) {
   w.key("schedule", string(to_string(schedule), "task.schedule"));
 }
 
-void write_recording(Writer& w, const std::string& file, Interpolator interpolator) {
-  w.key("file", string(file, "task.file"));
-  w.key("interpolator", string(to_string(interpolator), "task.interpolator"));
+/// A filter as an inline table with its kind's keys: { kind = "butterworth", cutoff_hz = 8.0,
+/// order = 4 }.
+std::string filter_table(const FilterSpec& f) {
+  std::string out = "{ kind = " + string(filter_kind(f), "task.filter.kind");
+  if (const auto* l = std::get_if<LowpassFilter>(&f))
+    out += ", cutoff_hz = " + number(l->cutoff_hz);
+  if (const auto* b = std::get_if<ButterworthFilter>(&f))
+    out += ", cutoff_hz = " + number(b->cutoff_hz) + ", order = " + integer(b->order);
+  if (const auto* m = std::get_if<MovingAverageFilter>(&f))
+    out += ", window = " + integer(m->window);
+  if (const auto* g = std::get_if<SavgolFilter>(&f))
+    out += ", window = " + integer(g->window) + ", polyorder = " + integer(g->polyorder);
+  return out + " }";
+}
+
+/// file, interpolator and (when there is one) filter: no filter writes no key, as the file
+/// without one read.
+template <class Spec>
+void write_recording(Writer& w, const Spec& t) {
+  w.key("file", string(t.file, "task.file"));
+  w.key("interpolator", string(to_string(t.interpolator), "task.interpolator"));
+  if (!std::holds_alternative<NoFilter>(t.filter)) w.key("filter", filter_table(t.filter));
 }
 
 /// The keys of each task type, after type and duration.
@@ -161,12 +180,8 @@ struct TaskWriter {
     w.key("active", integer(t.active));
   }
   void operator()(const PeriodicCurveTask& t) const { write_curve(w, t.curve); }
-  void operator()(const TrajectoryTrackingTaskSpec& t) const {
-    write_recording(w, t.file, t.interpolator);
-  }
-  void operator()(const JointTrajectoryTrackingTaskSpec& t) const {
-    write_recording(w, t.file, t.interpolator);
-  }
+  void operator()(const TrajectoryTrackingTaskSpec& t) const { write_recording(w, t); }
+  void operator()(const JointTrajectoryTrackingTaskSpec& t) const { write_recording(w, t); }
   void operator()(const JointReachingTaskSpec& t) const {
     write_schedule(w, t.schedule);
     w.key("q_target", list(t.q_target_deg));

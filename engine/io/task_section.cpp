@@ -94,8 +94,9 @@ fs::path resolve_file(const fs::path& base_dir, const std::string& file) {
 
 namespace {
 
-std::string read_task_file(TableReader& t, const fs::path& base_dir) {
+std::string read_task_file(TableReader& t, const fs::path& base_dir, RecordingKeyPlaces& places) {
   const ValueReader v = t.value("file", "a string (the recording, a .sklog.npz)");
+  places.file = v.location();
   const std::string file = v.string();
   if (file.empty()) v.fail_expected("the path of a recording (a .sklog.npz)");
   if (!base_dir.empty()) {
@@ -106,6 +107,98 @@ std::string read_task_file(TableReader& t, const fs::path& base_dir) {
              (fs::exists(p, ec) ? " is not a regular file)" : " does not exist)"));
   }
   return file;
+}
+
+/// The filter keys besides kind, and the kinds that read each.
+struct FilterKeyUse {
+  std::string_view key;
+  std::vector<std::string_view> kinds;
+};
+
+const std::vector<FilterKeyUse>& filter_key_uses() {
+  static const std::vector<FilterKeyUse> uses = {
+      {"cutoff_hz", {"lowpass", "butterworth"}},
+      {"order", {"butterworth"}},
+      {"window", {"moving_average", "savgol"}},
+      {"polyorder", {"savgol"}},
+  };
+  return uses;
+}
+
+constexpr std::string_view kFilterShape = "a table { kind, cutoff_hz, order, window, polyorder }";
+
+/// cutoff_hz (required, Hz > 0; the Nyquist bound is checked against the recording).
+double read_cutoff(TableReader& t, RecordingKeyPlaces& places) {
+  const ValueReader v = t.value("cutoff_hz", "a cutoff frequency in Hz (a number > 0)");
+  places.cutoff_hz = v.location();
+  return v.number(Rule::positive());
+}
+
+/// window (required, an odd number of samples >= 1).
+int read_window(TableReader& t, RecordingKeyPlaces& places) {
+  const char* expected = "an odd integer >= 1 (samples)";
+  const ValueReader v = t.value("window", expected);
+  places.window = v.location();
+  if (v.kind() != ValueKind::number) v.fail_expected(expected);
+  const int w = to_int(v, Rule::at_least(1));
+  if (w % 2 == 0) v.fail_expected(expected);
+  return w;
+}
+
+/// order (Butterworth, an integer >= 1, default 2).
+int read_order(TableReader& t, RecordingKeyPlaces& places) {
+  const std::optional<ValueReader> v = t.optional_value("order");
+  if (!v) return ButterworthFilter{}.order;
+  places.order = v->location();
+  return to_int(*v, Rule::at_least(1));
+}
+
+/// polyorder (Savitzky–Golay, an integer in [0, window), default 2).
+int read_polyorder(TableReader& t, int window) {
+  const std::optional<ValueReader> v = t.optional_value("polyorder");
+  const Rule rule = Rule::between(0.0, static_cast<double>(window - 1));
+  const std::string expected =
+      rule.describe(true) + " (below window = " + std::to_string(window) + ")";
+  if (!v) {
+    if (SavgolFilter{}.polyorder < window) return SavgolFilter{}.polyorder;
+    t.fail("polyorder", "missing; the default " + std::to_string(SavgolFilter{}.polyorder) +
+                            " is not below window = " + std::to_string(window) + "; expected " +
+                            expected);
+  }
+  if (v->kind() != ValueKind::number) v->fail_expected(expected);
+  try {
+    return to_int(*v, rule);
+  } catch (const InputError&) {
+    v->fail_expected(expected);
+  }
+}
+
+/// [task] filter = { kind, … }: the keys of its kind; a key of another kind gets a hint.
+FilterSpec read_filter(const ValueReader& v, RecordingKeyPlaces& places) {
+  if (v.kind() != ValueKind::table) v.fail_expected(std::string(kFilterShape));
+  places.filter = v.location();
+  TableReader t = v.table();
+  const std::string kind =
+      t.string_one_of("kind", {"none", "lowpass", "butterworth", "moving_average", "savgol"});
+  FilterSpec spec;
+  if (kind == "lowpass") {
+    spec = LowpassFilter{.cutoff_hz = read_cutoff(t, places)};
+  } else if (kind == "butterworth") {
+    const double cutoff = read_cutoff(t, places);
+    spec = ButterworthFilter{.cutoff_hz = cutoff, .order = read_order(t, places)};
+  } else if (kind == "moving_average") {
+    spec = MovingAverageFilter{.window = read_window(t, places)};
+  } else if (kind == "savgol") {
+    const int window = read_window(t, places);
+    spec = SavgolFilter{.window = window, .polyorder = read_polyorder(t, window)};
+  }
+  std::vector<KeyHint> hints;
+  for (const FilterKeyUse& u : filter_key_uses())
+    if (std::find(u.kinds.begin(), u.kinds.end(), kind) == u.kinds.end())
+      hints.push_back({u.key, "not used by filter kind " + in_quotes(kind) +
+                                  " (it is a key of: " + joined(u.kinds, false) + ")"});
+  finish_with_hints(t, hints);
+  return spec;
 }
 
 /// What the per-type task readers need besides the table.
@@ -146,14 +239,21 @@ void read_settings(TableReader& t, const TaskContext& c, PeriodicCurveTask& task
   task.curve = read_curve(t, c.duration);
 }
 
-void read_settings(TableReader& t, const TaskContext& c, TrajectoryTrackingTaskSpec& task) {
-  task.file = read_task_file(t, c.base_dir);
+/// file, interpolator and filter of a tracking task.
+template <class Spec>
+void read_recording_keys(TableReader& t, const TaskContext& c, Spec& task) {
+  task.file = read_task_file(t, c.base_dir, task.places);
   task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+  if (std::optional<ValueReader> f = t.optional_value("filter"))
+    task.filter = read_filter(*f, task.places);
+}
+
+void read_settings(TableReader& t, const TaskContext& c, TrajectoryTrackingTaskSpec& task) {
+  read_recording_keys(t, c, task);
 }
 
 void read_settings(TableReader& t, const TaskContext& c, JointTrajectoryTrackingTaskSpec& task) {
-  task.file = read_task_file(t, c.base_dir);
-  task.interpolator = interpolators().optional(t, "interpolator", task.interpolator);
+  read_recording_keys(t, c, task);
 }
 
 void read_settings(TableReader& t, const TaskContext& c, JointReachingTaskSpec& task) {

@@ -42,6 +42,14 @@ void check_signal_set(const char* who, const char* position_name, const std::vec
 
 }  // namespace
 
+double mean_sample_spacing(const std::vector<double>& times) {
+  if (times.size() < 2) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 1; i < times.size(); ++i)
+    sum += times[i] - times[i - 1];
+  return sum / static_cast<double>(times.size() - 1);
+}
+
 void check_sample_times(const char* who, const std::vector<double>& times) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!std::isfinite(times[i]))

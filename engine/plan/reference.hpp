@@ -51,6 +51,10 @@ void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::Vecto
 /// a size mismatch or times that are not finite and strictly increasing.
 Eigen::MatrixXd numpy_gradient(const Eigen::MatrixXd& values, const std::vector<double>& times);
 
+/// The mean spacing of sample times (s), numpy.mean(numpy.diff(times)): the sample period of a
+/// uniformly sampled recording. 0 for fewer than 2 times.
+double mean_sample_spacing(const std::vector<double>& times);
+
 /// Throws std::invalid_argument unless every time is finite and each is greater than the one
 /// before ("<who>: times must increase strictly, got times[2] = 0.1 after times[1] = 0.2").
 void check_sample_times(const char* who, const std::vector<double>& times);

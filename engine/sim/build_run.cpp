@@ -7,7 +7,9 @@
 #include "engine/control/controllers.hpp"
 #include "engine/control/mpc.hpp"
 #include "engine/model/kinematics.hpp"
+#include "engine/plan/filters.hpp"
 #include "engine/plan/fk_reference.hpp"
+#include "engine/plan/natural_spline.hpp"
 #include "engine/plan/spline.hpp"
 #include "engine/plan/trajectory.hpp"
 
@@ -28,6 +30,31 @@ Eigen::MatrixXd channel_matrix(const StateLog& log, const std::string& name, int
 const StateLog& required(const StateLog* recording) {
   if (!recording) throw std::invalid_argument("task.file: no recording was loaded");
   return *recording;
+}
+
+/// The reference of a recorded channel (Base = JointReference or TaskReference, with its
+/// not-a-knot Spline and linear Sampled forms). Without a filter, as before issue 13:
+/// cubic_spline = the not-a-knot spline through every sample, read at every time. With a filter
+/// the samples are first smoothed with zero phase at the recording's mean spacing, and read as
+/// the reference implementation read a smoothed recording: cubic_spline = the smoothed samples
+/// and the natural spline's first and second derivatives at the recording times, each read
+/// linearly between. linear and lagrange = the samples with derivatives by numpy.gradient: the
+/// Lagrange polynomial evaluated at its own nodes is the data, and its derivatives there (which
+/// explode for many equispaced nodes) were not used by the reference.
+template <class Base, class Spline, class Sampled>
+std::shared_ptr<const Base> recorded_reference(const std::vector<double>& times,
+                                               Eigen::MatrixXd values, Interpolator interpolator,
+                                               const FilterSpec& filter) {
+  const bool filtered = !std::holds_alternative<NoFilter>(filter);
+  if (filtered) values = apply_zero_phase(filter, mean_sample_spacing(times), values);
+  if (interpolator == Interpolator::cubic_spline && !filtered)
+    return std::make_shared<Spline>(times, values);
+  if (interpolator == Interpolator::cubic_spline) {
+    KnotDerivatives d = natural_spline_knot_derivatives(times, values);
+    return std::make_shared<Sampled>(times, std::move(values), std::move(d.first),
+                                     std::move(d.second));
+  }
+  return std::make_shared<Sampled>(Sampled::from_positions(times, std::move(values)));
 }
 
 /// The references of a task: the task-space one (null for joint-space tasks), and the joint
@@ -64,20 +91,15 @@ struct ReferenceBuilder {
   }
   References operator()(const TrajectoryTrackingTask& t) const {
     const StateLog& log = required(recording);
-    const Eigen::MatrixXd tip = channel_matrix(log, "tip", 2);
-    if (t.interpolator == Interpolator::cubic_spline)
-      return {std::make_shared<SplineTaskReference>(log.time(), tip), nullptr, &t.to_joints};
-    return {std::make_shared<SampledTaskReference>(
-                SampledTaskReference::from_positions(log.time(), tip)),
+    return {recorded_reference<TaskReference, SplineTaskReference, SampledTaskReference>(
+                log.time(), channel_matrix(log, "tip", 2), t.interpolator, t.filter),
             nullptr, &t.to_joints};
   }
   References operator()(const JointTrajectoryTrackingTask& t) const {
     const StateLog& log = required(recording);
-    const Eigen::MatrixXd q = channel_matrix(log, "q", arm.dof());
-    if (t.interpolator == Interpolator::cubic_spline)
-      return {nullptr, std::make_shared<SplineJointReference>(log.time(), q)};
-    return {nullptr, std::make_shared<SampledJointReference>(
-                         SampledJointReference::from_positions(log.time(), q))};
+    return {nullptr,
+            recorded_reference<JointReference, SplineJointReference, SampledJointReference>(
+                log.time(), channel_matrix(log, "q", arm.dof()), t.interpolator, t.filter)};
   }
   References operator()(const JointReachingTask& t) const {
     check_size("task.q_target", t.q_target.size(), arm.dof());

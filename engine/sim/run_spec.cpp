@@ -35,7 +35,9 @@ constexpr std::pair<const char*, TaskType> kTaskTypes[] = {
 constexpr std::pair<const char*, Conversion> kConversions[] = {
     {"ik", Conversion::ik}, {"resolved_rate", Conversion::resolved_rate}};
 constexpr std::pair<const char*, Interpolator> kInterpolators[] = {
-    {"linear", Interpolator::linear}, {"cubic_spline", Interpolator::cubic_spline}};
+    {"linear", Interpolator::linear},
+    {"cubic_spline", Interpolator::cubic_spline},
+    {"lagrange", Interpolator::lagrange}};
 constexpr std::pair<const char*, ControllerType> kControllers[] = {
     {"computed_torque", ControllerType::computed_torque},
     {"inverse_dynamics_pd", ControllerType::inverse_dynamics_pd},

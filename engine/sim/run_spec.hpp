@@ -17,6 +17,7 @@
 #include "engine/model/arm_model.hpp"
 #include "engine/model/ik.hpp"
 #include "engine/plan/curves.hpp"
+#include "engine/plan/filters.hpp"
 #include "engine/plan/trajectory.hpp"
 #include "engine/sim/integrators.hpp"
 #include "engine/sim/simulate.hpp"
@@ -62,8 +63,8 @@ struct TaskToJoints {
 // Tasks
 
 /// How a recorded reference is interpolated between its samples.
-enum class Interpolator { linear, cubic_spline };
-/// The name a scenario file uses ("linear", "cubic_spline").
+enum class Interpolator { linear, cubic_spline, lagrange };
+/// The name a scenario file uses ("linear", "cubic_spline", "lagrange").
 const char* to_string(Interpolator i);
 /// Inverse of to_string; throws std::invalid_argument listing the valid names.
 Interpolator parse_interpolator(std::string_view name);
@@ -96,12 +97,14 @@ struct PeriodicCurveTask {
 struct TrajectoryTrackingTask {
   Interpolator interpolator{Interpolator::cubic_spline};
   TaskToJoints to_joints;
+  FilterSpec filter;  ///< zero-phase smoothing of the recording before interpolation
   bool operator==(const TrajectoryTrackingTask&) const = default;
 };
 
 /// Follow a recorded joint trajectory (the recording's `q` channel).
 struct JointTrajectoryTrackingTask {
   Interpolator interpolator{Interpolator::cubic_spline};
+  FilterSpec filter;  ///< zero-phase smoothing of the recording before interpolation
   bool operator==(const JointTrajectoryTrackingTask&) const = default;
 };
 

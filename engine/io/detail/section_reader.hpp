@@ -189,11 +189,11 @@ struct FileKeys<PeriodicCurveTask> {
 };
 template <>
 struct FileKeys<TrajectoryTrackingTaskSpec> {
-  static constexpr std::string_view keys[] = {"file", "interpolator"};
+  static constexpr std::string_view keys[] = {"file", "interpolator", "filter"};
 };
 template <>
 struct FileKeys<JointTrajectoryTrackingTaskSpec> {
-  static constexpr std::string_view keys[] = {"file", "interpolator"};
+  static constexpr std::string_view keys[] = {"file", "interpolator", "filter"};
 };
 template <>
 struct FileKeys<JointReachingTaskSpec> {

@@ -536,7 +536,7 @@ TEST_CASE("located errors: [task] by type", "[io][scenario]") {
        "\"\""},
       {with_task("type = \"trajectory_tracking\"\nfile = \"x.npz\"\ninterpolator = \"akima\"\n"),
        "bad.toml:14:16: task.interpolator: unknown interpolator 'akima' (expected one of linear, "
-       "cubic_spline)"},
+       "cubic_spline, lagrange)"},
       {with_task("type = \"joint_trajectory_tracking\"\nfile = \"x.npz\"\nik_method = \"lm\"\n"),
        "bad.toml:14:13: task.ik_method: not used by task type \"joint_trajectory_tracking\" (it "
        "is a key of: reaching, multi_target_reaching, periodic_curve, trajectory_tracking)"},
