@@ -189,6 +189,14 @@ TEST_CASE("every example scenario gives the log it gave before the RunSpec", "[i
       {"disturbance", 1001, 0x582ba708c89ae042ULL},
       {"ellipse", 2001, 0x4b8d8433e6eeb5e1ULL},
       {"ellipse_resolved_rate", 2001, 0xffda08bb620b860eULL},
+      // Issue 13's filtered recordings: no release before them; these pin their logs as first
+      // run (the filter path itself is checked against the reference by
+      // filter_conformance_test.cpp).
+      {"filtered_recording", 1001, 0x48fc226b3801b4e0ULL},
+      {"filtered_recording_butterworth", 1001, 0x766f102e6abe81f0ULL},
+      {"filtered_recording_lowpass", 1001, 0x4b4abb914e3a782bULL},
+      {"filtered_recording_moving_average", 1001, 0xf5a41c8b61609accULL},
+      {"filtered_recording_savgol", 1001, 0xbc67fece3c50b922ULL},
       {"joint_reach", 1001, 0xd9355a1f368a6676ULL},
       {"model_error", 1001, 0x5d50a9d1d6a7db91ULL},
       {"mpc_hard_limits", 151, 0xf7349be837d85724ULL},
