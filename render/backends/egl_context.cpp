@@ -1,5 +1,6 @@
 // EGL backend: Mesa's surfaceless platform (no window system, no device needed: llvmpipe
 // without /dev/dri), desktop OpenGL compatibility profile, made current with EGL_NO_SURFACE.
+// libEGL is opened at the first context (the headers give only types and constants).
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -8,9 +9,49 @@
 #include <string>
 
 #include "render/backends/gl_context.hpp"
+#include "render/backends/shared_library.hpp"
 
 namespace skelarm::render::detail {
 namespace {
+
+// The EGL 1.4 entry points the context uses, from libEGL.so.1 (libglvnd's dispatcher, which
+// finds Mesa through its vendor files).
+struct EglApi {
+  SharedLibrary library{{"libEGL.so.1"}, "libegl1"};
+  decltype(&eglGetError) GetError{};
+  decltype(&eglQueryString) QueryString{};
+  decltype(&eglGetProcAddress) GetProcAddress{};
+  decltype(&eglInitialize) Initialize{};
+  decltype(&eglBindAPI) BindAPI{};
+  decltype(&eglChooseConfig) ChooseConfig{};
+  decltype(&eglCreateContext) CreateContext{};
+  decltype(&eglDestroyContext) DestroyContext{};
+  decltype(&eglMakeCurrent) MakeCurrent{};
+  decltype(&eglGetCurrentContext) GetCurrentContext{};
+
+  EglApi() {
+    library.load(GetError, "eglGetError");
+    library.load(QueryString, "eglQueryString");
+    library.load(GetProcAddress, "eglGetProcAddress");
+    library.load(Initialize, "eglInitialize");
+    library.load(BindAPI, "eglBindAPI");
+    library.load(ChooseConfig, "eglChooseConfig");
+    library.load(CreateContext, "eglCreateContext");
+    library.load(DestroyContext, "eglDestroyContext");
+    library.load(MakeCurrent, "eglMakeCurrent");
+    library.load(GetCurrentContext, "eglGetCurrentContext");
+  }
+};
+
+// Loaded once per process on first use; a failed load is tried again by the next canvas.
+const EglApi& egl() {
+  try {
+    static const EglApi api;
+    return api;
+  } catch (const LibraryUnavailable& e) {
+    throw ContextError(e.what());
+  }
+}
 
 std::string egl_error_name(EGLint code) {
   switch (code) {
@@ -50,7 +91,7 @@ std::string egl_error_name(EGLint code) {
 }
 
 [[noreturn]] void fail(const char* what) {
-  throw ContextError(std::string(what) + " failed (" + egl_error_name(eglGetError()) + ")");
+  throw ContextError(std::string(what) + " failed (" + egl_error_name(egl().GetError()) + ")");
 }
 
 bool has_extension(const char* list, const char* name) {
@@ -65,57 +106,57 @@ bool has_extension(const char* list, const char* name) {
 class EglContext final : public GlContext {
  public:
   EglContext() {
-    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    const char* client = egl().QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!has_extension(client, "EGL_MESA_platform_surfaceless"))
       throw ContextError("EGL_MESA_platform_surfaceless not supported (client extensions: " +
                          std::string(client && *client ? client : "none") + ")");
     const auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-        eglGetProcAddress("eglGetPlatformDisplayEXT"));
+        egl().GetProcAddress("eglGetPlatformDisplayEXT"));
     if (get_display == nullptr) throw ContextError("eglGetPlatformDisplayEXT not found");
     display_ = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display_ == EGL_NO_DISPLAY) fail("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)");
     // The display is never terminated: EGL displays are per process, and eglTerminate would
     // pull the rug from under every other canvas on it.
     EGLint major = 0, minor = 0;
-    if (!eglInitialize(display_, &major, &minor)) fail("eglInitialize");
-    const char* extensions = eglQueryString(display_, EGL_EXTENSIONS);
+    if (!egl().Initialize(display_, &major, &minor)) fail("eglInitialize");
+    const char* extensions = egl().QueryString(display_, EGL_EXTENSIONS);
     if (!has_extension(extensions, "EGL_KHR_surfaceless_context"))
       throw ContextError("EGL_KHR_surfaceless_context not supported");
-    if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
+    if (!egl().BindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
     EGLConfig config = EGL_NO_CONFIG_KHR;
     if (!has_extension(extensions, "EGL_KHR_no_config_context")) {
       const EGLint wanted[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
       EGLint count = 0;
-      if (!eglChooseConfig(display_, wanted, &config, 1, &count) || count < 1)
+      if (!egl().ChooseConfig(display_, wanted, &config, 1, &count) || count < 1)
         fail("eglChooseConfig(EGL_OPENGL_BIT)");
     }
     // No version or profile attributes: Mesa then gives its highest compatibility profile.
     const EGLint attribs[] = {EGL_NONE};
-    context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, attribs);
+    context_ = egl().CreateContext(display_, config, EGL_NO_CONTEXT, attribs);
     if (context_ == EGL_NO_CONTEXT) fail("eglCreateContext");
     try {
       make_current();
     } catch (...) {
-      eglDestroyContext(display_, context_);
+      egl().DestroyContext(display_, context_);
       throw;
     }
   }
   ~EglContext() override {
-    if (eglGetCurrentContext() == context_)
-      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(display_, context_);
+    if (egl().GetCurrentContext() == context_)
+      egl().MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    egl().DestroyContext(display_, context_);
   }
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
 
   void make_current() override {
     // The bound API is per thread; a canvas may be used on a thread other than its creator's.
-    if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+    if (!egl().BindAPI(EGL_OPENGL_API)) fail("eglBindAPI(EGL_OPENGL_API)");
+    if (!egl().MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
       fail("eglMakeCurrent(EGL_NO_SURFACE)");
   }
   GlProc proc(const char* name) const override {
-    return reinterpret_cast<GlProc>(eglGetProcAddress(name));
+    return reinterpret_cast<GlProc>(egl().GetProcAddress(name));
   }
   Backend backend() const override { return Backend::egl; }
 

@@ -2,7 +2,9 @@
 /// @file Internal: an off-screen GL context behind a small interface, and the table of GL
 /// functions the canvas calls. libOSMesa exports its own gl* symbols and libglvnd others, so
 /// to keep both backends in one binary nothing links libGL/libOpenGL and every GL function is
-/// loaded through the backend's GetProcAddress. <GL/gl.h> is used for types and constants only.
+/// loaded through the backend's GetProcAddress; the backend libraries themselves are opened
+/// with dlopen at the first context (shared_library.hpp). <GL/gl.h> is used for types and
+/// constants only.
 
 #include <GL/gl.h>
 #include <GL/glext.h>

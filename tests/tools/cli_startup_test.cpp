@@ -1,0 +1,83 @@
+// Start-up of the skelarm binary (issue 12, item 1): commands that draw nothing never load the
+// GL libraries (libEGL, libOSMesa and what they pull in: libGLdispatch, libglapi, the Mesa
+// driver, libLLVM); a command that draws loads them when it draws. Read from the dynamic
+// loader's own trace of every object it maps (LD_DEBUG=files on stderr).
+
+#include <catch2/catch.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+#include "support/skip.hpp"
+
+namespace {
+
+using skelarm::test::run_skelarm;
+using skelarm::test::scenario_path;
+
+const std::string kTrace = "LD_DEBUG=files";
+
+// Names of the objects in a LD_DEBUG=files trace ("   123:\tfile=libc.so.6 [0];  needed by …").
+std::set<std::string> mapped_objects(const std::string& trace) {
+  std::set<std::string> names;
+  std::istringstream lines(trace);
+  for (std::string line; std::getline(lines, line);) {
+    const auto at = line.find("file=");
+    if (at == std::string::npos) continue;
+    const auto end = line.find_first_of(" ;", at);
+    names.insert(line.substr(at + 5, end - at - 5));
+  }
+  return names;
+}
+
+// The GL-side objects among `names`.
+std::set<std::string> gl_objects(const std::set<std::string>& names) {
+  std::set<std::string> gl;
+  for (const std::string& name : names) {
+    for (const char* prefix : {"libEGL", "libOSMesa", "libGL", "libglapi", "libLLVM", "libgallium"})
+      if (name.rfind(prefix, 0) == 0) gl.insert(name);
+    if (name.find("_dri.so") != std::string::npos) gl.insert(name);
+  }
+  return gl;
+}
+
+}  // namespace
+
+TEST_CASE("commands that draw nothing start without any GL library", "[cli][startup]") {
+  const std::string out = skelarm::test::fresh_dir("startup_no_render").string();
+  const std::string reach = scenario_path("reach.toml");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--version"},
+        {"run", reach, "--no-render", "--out", out},
+        {"inspect", reach, "--q=0.3,0.5", "--dq=0.1,0.2", "--tau=1,1"},
+        {"ik", reach, "--target=0.55,1.21"}}) {
+    INFO("skelarm " << args.front());
+    const auto r = run_skelarm(args, {}, {kTrace});
+    CHECK(r.exit_code == 0);
+    const auto objects = mapped_objects(r.err);
+    // The trace is there: the C library is always mapped.
+    CHECK(objects.count("libc.so.6") == 1);
+    CHECK(gl_objects(objects).empty());
+  }
+}
+
+TEST_CASE("a command that draws loads the GL backend when it draws", "[cli][startup]") {
+  const std::string out = skelarm::test::fresh_dir("startup_render").string();
+  const auto r = run_skelarm(
+      {"run", scenario_path("reach.toml"), "--fps", "1", "--size", "160x120", "--out", out}, {},
+      {kTrace});
+  if (r.exit_code != 0 && r.err.find("no off-screen GL context") != std::string::npos) {
+    SKELARM_SKIP("no GL backend can make a context here: " << r.err.substr(0, 400));
+    return;
+  }
+  CHECK(r.exit_code == 0);
+  const auto gl = gl_objects(mapped_objects(r.err));
+  CHECK((gl.count("libEGL.so.1") == 1 || gl.count("libOSMesa.so.8") == 1));
+  // Loaded at run time by the backend, not as a dependency of the binary.
+  const bool dlopened =
+      r.err.find("file=libEGL.so.1 [0];  dynamically loaded by") != std::string::npos ||
+      r.err.find("file=libOSMesa.so.8 [0];  dynamically loaded by") != std::string::npos;
+  CHECK(dlopened);
+}
