@@ -1,13 +1,12 @@
 #pragma once
-/// @file SHA-256 digests (OpenSSL's EVP API), for the scenario hash of metrics.json.
+/// @file SHA-256 digests (FIPS 180-4), for the scenario hash of metrics.json.
 
 #include <string>
 #include <string_view>
 
 namespace skelarm::report {
 
-/// Lower-case hex SHA-256 of `data` (64 characters). Throws std::runtime_error when OpenSSL
-/// fails (it does not for in-memory input short of running out of memory).
+/// Lower-case hex SHA-256 of `data` (64 characters).
 std::string sha256_hex(std::string_view data);
 
 }  // namespace skelarm::report
