@@ -8,7 +8,10 @@ target_link_libraries(skelarm_io PUBLIC skelarm::engine PRIVATE tomlplusplus::to
 skelarm_target_defaults(skelarm_io)
 # .sklog.npz archives (statelog_file.cpp) are read and written with libzip. Found through
 # pkg-config: Debian 12's libzip CMake config fails unless the zipcmp/zipmerge/ziptool
-# packages are installed too.
+# packages are installed too. Only its header is used at build time: libzip_loader.cpp opens
+# libzip.so.4 at the first archive, so processes that write none start without it.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip>=1.6)  # 1.6: zip_file_set_dostime
-target_link_libraries(skelarm_io PRIVATE PkgConfig::LIBZIP)
+pkg_check_modules(LIBZIP REQUIRED libzip>=1.6)  # 1.6: zip_file_set_dostime
+target_include_directories(skelarm_io PRIVATE ${LIBZIP_INCLUDE_DIRS})
+target_compile_options(skelarm_io PRIVATE ${LIBZIP_CFLAGS_OTHER})
+target_link_libraries(skelarm_io PRIVATE ${CMAKE_DL_LIBS})

@@ -1,7 +1,8 @@
 // Start-up of the skelarm binary (issue 12, item 1): commands that draw nothing never load the
 // GL libraries (libEGL, libOSMesa and what they pull in: libGLdispatch, libglapi, the Mesa
-// driver, libLLVM); a command that draws loads them when it draws. Read from the dynamic
-// loader's own trace of every object it maps (LD_DEBUG=files on stderr).
+// driver, libLLVM), and commands that touch no log never load libzip; the commands that need
+// them load them when they draw or write. Read from the dynamic loader's own trace of every
+// object it maps (LD_DEBUG=files on stderr).
 
 #include <catch2/catch.hpp>
 #include <set>
@@ -80,4 +81,24 @@ TEST_CASE("a command that draws loads the GL backend when it draws", "[cli][star
       r.err.find("file=libEGL.so.1 [0];  dynamically loaded by") != std::string::npos ||
       r.err.find("file=libOSMesa.so.8 [0];  dynamically loaded by") != std::string::npos;
   CHECK(dlopened);
+}
+
+TEST_CASE("libzip (and its libcrypto) is loaded only by commands that read or write a log",
+          "[cli][startup]") {
+  const std::string reach = scenario_path("reach.toml");
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--version"},
+                                               {"inspect", reach, "--q=0.3,0.5"},
+                                               {"ik", reach, "--target=0.55,1.21"}}) {
+    INFO("skelarm " << args.front());
+    const auto r = run_skelarm(args, {}, {kTrace});
+    CHECK(r.exit_code == 0);
+    const auto objects = mapped_objects(r.err);
+    CHECK(objects.count("libc.so.6") == 1);
+    CHECK(objects.count("libzip.so.4") == 0);
+    CHECK(objects.count("libcrypto.so.3") == 0);
+  }
+  const std::string out = skelarm::test::fresh_dir("startup_log").string();
+  const auto r = run_skelarm({"run", reach, "--no-render", "--out", out}, {}, {kTrace});
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Matchers::Contains("file=libzip.so.4 [0];  dynamically loaded by"));
 }
