@@ -23,8 +23,10 @@ struct CanvasTimings {
 /// on each draw).
 class Canvas {
  public:
-  /// Create a context able to draw images up to max_width × max_height.
-  /// Throws GlUnavailable (always, in a build configured without any GL library).
+  /// Create a context able to draw images up to max_width × max_height. The first canvas of
+  /// a process opens the backend's library (libEGL.so.1, libOSMesa.so.8): the binary does not
+  /// link them. Throws GlUnavailable (naming a library that cannot be loaded, and always in a
+  /// build configured without any GL library).
   Canvas(Backend backend, int max_width, int max_height);
   ~Canvas();
   Canvas(const Canvas&) = delete;
