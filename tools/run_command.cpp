@@ -21,8 +21,10 @@
 #include "engine/io/output_folder.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "engine/io/work_limits.hpp"
 #include "engine/model/kinematics.hpp"
 #include "products.hpp"
+#include "render/scene/frame_sequence.hpp"
 #include "report/metric_catalogue.hpp"
 
 namespace skelarm::cli {
@@ -283,6 +285,21 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   return outcome;
 }
 
+namespace {
+
+/// The frames `render LOG` would draw (from the log's times, which a hostile log can make span
+/// centuries) are within the work limits; checked before any folder is made.
+void check_log_frames(const StateLog& log, const LoadedScenario& loaded, const fs::path& log_file,
+                      const ProductOptions& products) {
+  if (!products.render || !products.frames.value_or(loaded.scenario.render.frames)) return;
+  const double fps = products.fps.value_or(loaded.scenario.render.fps);
+  if (const std::optional<std::string> why =
+          io::log_frames_problem(render::planned_frame_count(log.time(), fps), fps))
+    throw io::InputError(log_file.string(), 0, 0, "", *why);
+}
+
+}  // namespace
+
 RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
                             const ProductOptions& products) {
   const auto start = std::chrono::steady_clock::now();
@@ -293,6 +310,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
                  "(no task reference, target or thresholds)\n";
+  check_log_frames(log, loaded, log_file, products);
   const double load =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   io::StagedFolder staging(out, io::FolderKind::run, io::CommitMode::merge);

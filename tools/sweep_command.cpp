@@ -157,7 +157,8 @@ ShardResult run_shard(const io::Sweep& w, const SweepArgs& a, const Shard& s, co
   std::atomic<bool> stop{false};
   std::mutex print;
   auto worker = [&] {
-    for (std::size_t k; !stop && (k = next.fetch_add(1)) < res.runs.size();) {
+    for (std::size_t k;
+         !stop && interrupt_signal() == 0 && (k = next.fetch_add(1)) < res.runs.size();) {
       try {
         run_one(w, a, out, res, k);
       } catch (const Interrupted&) {
@@ -176,7 +177,7 @@ ShardResult run_shard(const io::Sweep& w, const SweepArgs& a, const Shard& s, co
     pool.emplace_back(worker);
   for (std::thread& t : pool)
     t.join();
-  res.interrupted = stop;
+  res.interrupted = stop || interrupt_signal() != 0;
   return res;
 }
 
@@ -210,7 +211,8 @@ int sweep_command(const SweepArgs& a) {
       a.out.empty() ? fs::path("out") / (w.base().name + "-sweep") : fs::path(a.out);
   const fs::path claimed = io::claim_folder(out, io::FolderKind::batch);
   const ShardResult res = run_shard(w, a, s, claimed);
-  if (res.interrupted) throw Interrupted("sweep interrupted");
+  // A signal keeps the runs that landed and writes no manifest (the shard is to be rerun).
+  if (res.interrupted) throw_if_interrupted();
   write_manifest(w, a, s, claimed, res);
   int code = 0;
   for (std::size_t k = 0; k < res.runs.size(); ++k) {

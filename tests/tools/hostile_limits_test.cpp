@@ -10,6 +10,7 @@
 
 #include "bounded_run.hpp"
 #include "cli_run.hpp"
+#include "support/skip.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Contains;
@@ -145,4 +146,26 @@ TEST_CASE("hostile: the command line sets the caps, the scenario cannot", "[cli]
                        "enforce_limits = true\nmax_steps = 1e12");
   check_refused(box, {"run", "own.toml", "--out", "o", "--no-render"},
                 "simulator.max_steps: unknown key");
+}
+
+TEST_CASE("hostile: render of a log whose last time plans too many frames is refused first",
+          "[cli][hostile]") {
+  const std::string python = "/usr/bin/python3";
+  if (!fs::exists(python)) {
+    SKELARM_SKIP("no " << python << " (numpy) to edit a log");
+    return;
+  }
+  const Sandbox box("log_frames");
+  REQUIRE(run_bounded({"run", "reach.toml", "--out", "r", "--no-render"}, box.root).exit_code == 0);
+  // The same log with its last time moved to 1e7 s: at 30 fps, 3e8 frames.
+  std::ofstream(box.root / "stretch.py") << "import numpy as np\n"
+                                            "d = dict(np.load('r/run.sklog.npz'))\n"
+                                            "d['time'][-1] = 1e7\n"
+                                            "np.savez('long.sklog.npz', **d)\n";
+  REQUIRE(std::system(("cd " + skelarm::test::shell_quote(box.root.string()) + " && " + python +
+                       " stretch.py")
+                          .c_str()) == 0);
+  const BoundedResult r =
+      check_refused(box, {"render", "long.sklog.npz", "--out", "drawn"}, "frames");
+  CHECK_THAT(r.err, Contains("--max-frames"));
 }
