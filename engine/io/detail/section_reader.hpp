@@ -291,6 +291,9 @@ std::vector<KeyHint> other_type_hints(Enum chosen, std::string_view what) {
 TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton,
                    const std::filesystem::path& base_dir);
 
+/// [controller] of a scenario file (or of a [controller] override); n is the joint count.
+ControllerSpec read_controller(TableReader& t, std::size_t n);
+
 /// `file` relative to `base_dir` unless absolute.
 std::filesystem::path resolve_file(const std::filesystem::path& base_dir, const std::string& file);
 
