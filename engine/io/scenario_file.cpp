@@ -200,7 +200,7 @@ Scenario read_scenario(TableReader& root, const std::string& source_name,
   s.simulator = with_optional_table(root, "simulator", &read_simulator);
   {
     TableReader t = required_section(root, "controller", controller_section_shape());
-    s.controller = read_controller(t, n);
+    s.controller = read_controller(t, n, s.task.type());
   }
   s.disturbances = read_disturbances(root);
   s.render = with_optional_table(root, "render", &read_render);
@@ -253,7 +253,7 @@ void read_override(TableReader& root, Scenario& s, std::string_view section,
     s.simulator = read_simulator(&t);
   } else if (section == "controller") {
     TableReader t = root.table(section);
-    s.controller = read_controller(t, n);
+    s.controller = read_controller(t, n, s.task.type());
   } else if (section == "disturbance") {
     s.disturbances = read_disturbances(root);
   } else if (section == "render") {

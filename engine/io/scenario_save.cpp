@@ -196,6 +196,7 @@ void write_task(Writer& w, const TaskSpec& t) {
 struct ControllerWriter {
   Writer& w;
   template <class Gains>
+  requires requires(const Gains& g) { g.kp; }
   void operator()(const Gains& c) const {
     w.key("kp", gain(c.kp));
     w.key("kd", gain(c.kd));
@@ -211,6 +212,39 @@ struct ControllerWriter {
     w.key("max_iter", integer(c.max_iter));
     w.key("hard_limits", boolean(c.hard_limits));
     w.key("endpoint_weight", number(c.endpoint_weight));
+  }
+  void operator()(const VirtualSpringDamperSettings& c) const {
+    w.key("k_task", number(c.k_task));
+    w.key("d_task", number(c.d_task));
+    w.key("c_joint", number(c.c_joint));
+  }
+  void operator()(const TimeVaryingStiffnessSettings& c) const {
+    w.key("k0", number(c.k0));
+    w.key("alpha", number(c.alpha));
+    w.key("zeta1", number(c.zeta1));
+    w.key("c_joint", number(c.c_joint));
+  }
+  /// k_task, d_task, c_joint, t1, t2 of the shaping controllers.
+  template <class Shaping>
+  void spring_and_lags(const Shaping& c) const {
+    w.key("k_task", number(c.k_task));
+    w.key("d_task", number(c.d_task));
+    w.key("c_joint", number(c.c_joint));
+    w.key("t1", number(c.t1));
+    w.key("t2", number(c.t2));
+  }
+  void operator()(const OnlineShapingSettings& c) const {
+    spring_and_lags(c);
+    w.key("r", number(c.r));
+  }
+  void operator()(const PositionDependentShapingSettings& c) const {
+    spring_and_lags(c);
+    w.key("a", number(c.a));
+  }
+  void operator()(const AdaptiveShapingSettings& c) const {
+    spring_and_lags(c);
+    w.key("epsilon", number(c.epsilon));
+    w.key("t_adapt", number(c.t_adapt));
   }
 };
 

@@ -1,11 +1,14 @@
 #include "engine/sim/build_run.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "engine/control/controllers.hpp"
 #include "engine/control/mpc.hpp"
+#include "engine/control/reaching_controllers.hpp"
+#include "engine/control/reference_shaping.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/plan/fk_reference.hpp"
 #include "engine/plan/spline.hpp"
@@ -30,6 +33,15 @@ const StateLog& required(const StateLog* recording) {
   return *recording;
 }
 
+/// The active target of a multi-target task; throws when `active` is out of range.
+const Eigen::Vector2d& active_target(const MultiTargetReachingTask& t) {
+  if (t.active < 0 || t.active >= static_cast<int>(t.targets.size()))
+    throw std::invalid_argument("task.active = " + std::to_string(t.active) +
+                                " is not an index of task.targets (" +
+                                std::to_string(t.targets.size()) + " targets)");
+  return t.targets[static_cast<std::size_t>(t.active)];
+}
+
 /// The references of a task: the task-space one (null for joint-space tasks), and the joint
 /// one when the task gives it directly (else it is converted from the task-space one).
 struct References {
@@ -52,12 +64,7 @@ struct ReferenceBuilder {
     return {reach(t.target, t.schedule), nullptr, &t.to_joints};
   }
   References operator()(const MultiTargetReachingTask& t) const {
-    if (t.active < 0 || t.active >= static_cast<int>(t.targets.size()))
-      throw std::invalid_argument("task.active = " + std::to_string(t.active) +
-                                  " is not an index of task.targets (" +
-                                  std::to_string(t.targets.size()) + " targets)");
-    return {reach(t.targets[static_cast<std::size_t>(t.active)], t.schedule), nullptr,
-            &t.to_joints};
+    return {reach(active_target(t), t.schedule), nullptr, &t.to_joints};
   }
   References operator()(const PeriodicCurveTask& t) const {
     return {std::make_shared<PeriodicCurve>(t.curve), nullptr, &t.to_joints};
@@ -100,14 +107,29 @@ std::shared_ptr<const JointReference> convert(const ArmModel& arm, const TaskRef
   return std::make_shared<SampledJointReference>(std::move(r.reference));
 }
 
+/// The target p* an endpoint controller drives the tip to: the task's (active) target.
+/// Throws for a task without one.
+Eigen::Vector2d endpoint_target(const RunTask& task, ControllerType controller) {
+  if (const auto* reach = std::get_if<ReachingTask>(&task.settings)) return reach->target;
+  if (const auto* multi = std::get_if<MultiTargetReachingTask>(&task.settings))
+    return active_target(*multi);
+  throw std::invalid_argument(std::string("controller type '") + to_string(controller) +
+                              "' is an endpoint (reaching) controller and needs a task with a "
+                              "target (reaching, multi_target_reaching), got task type '" +
+                              to_string(task.type()) + "'");
+}
+
 /// Builds the controller of one ControllerSettings alternative. `task` is the run's task
-/// reference; MPC's endpoint term sets it for joint-space tasks.
+/// reference; MPC's endpoint term sets it for joint-space tasks. The endpoint controllers use
+/// `target` and `timing` instead of the references.
 struct ControllerBuilder {
   const ArmModel& plant;
   const ArmModel& model;  // the controller's own model (model error applied)
   const std::shared_ptr<const JointReference>& joints;
   std::shared_ptr<const TaskReference>& task;
   double dt;
+  Eigen::Vector2d target;
+  ReachingTiming timing;
 
   Eigen::VectorXd gain(const char* name, const std::vector<double>& v) const {
     return expand_gain(name, v, plant.dof());
@@ -140,6 +162,21 @@ struct ControllerBuilder {
       task = std::make_shared<ForwardKinematicsTaskReference>(plant, joints);
     return std::make_unique<JointSpaceMPC>(model, joints, m, task);
   }
+  std::unique_ptr<Controller> operator()(const VirtualSpringDamperSettings& c) const {
+    return std::make_unique<VirtualSpringDamper>(model, target, c);
+  }
+  std::unique_ptr<Controller> operator()(const TimeVaryingStiffnessSettings& c) const {
+    return std::make_unique<TimeVaryingStiffness>(model, target, c);
+  }
+  std::unique_ptr<Controller> operator()(const OnlineShapingSettings& c) const {
+    return std::make_unique<OnlineShaping>(model, target, c, timing);
+  }
+  std::unique_ptr<Controller> operator()(const PositionDependentShapingSettings& c) const {
+    return std::make_unique<PositionDependentShaping>(model, target, c, timing);
+  }
+  std::unique_ptr<Controller> operator()(const AdaptiveShapingSettings& c) const {
+    return std::make_unique<AdaptiveShaping>(model, target, c, timing);
+  }
 };
 
 }  // namespace
@@ -149,8 +186,16 @@ BuiltRun build_run(const RunSpec& spec, const StateLog* recording) {
   check_size("initial.q", spec.initial.q.size(), n);
   check_size("initial.dq", spec.initial.dq.size(), n);
   const double duration = spec.task.duration;
-  References refs =
-      std::visit(ReferenceBuilder{spec.arm, spec.initial, duration, recording}, spec.task.settings);
+  const ControllerType type = spec.controller.type();
+  // The endpoint controllers follow no planned reference: neither is built (no IK).
+  const bool endpoint = is_endpoint_controller(type);
+  References refs;
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+  if (endpoint)
+    target = endpoint_target(spec.task, type);
+  else
+    refs = std::visit(ReferenceBuilder{spec.arm, spec.initial, duration, recording},
+                      spec.task.settings);
   IkReferenceHealth health;
   if (refs.task)
     refs.joints = convert(spec.arm, *refs.task, spec.initial, duration, *refs.to_joints, health);
@@ -158,9 +203,14 @@ BuiltRun build_run(const RunSpec& spec, const StateLog* recording) {
   // The controller's model may differ from the plant (model-error studies).
   const ModelError& e = spec.controller.model_error;
   const ArmModel model = spec.arm.scaled(e.mass_scale, e.inertia_scale);
+  const ReachingTiming timing{.dt = spec.simulation.dt,
+                              .steps = std::lround(duration / spec.simulation.dt)};
   std::unique_ptr<Controller> controller =
-      std::visit(ControllerBuilder{spec.arm, model, refs.joints, refs.task, spec.simulation.dt},
+      std::visit(ControllerBuilder{spec.arm, model, refs.joints, refs.task, spec.simulation.dt,
+                                   target, timing},
                  spec.controller.settings);
+
+  auto* const endpoint_controller = dynamic_cast<EndpointController*>(controller.get());
 
   ControlledOptions options;
   options.duration = duration;
@@ -173,7 +223,18 @@ BuiltRun build_run(const RunSpec& spec, const StateLog* recording) {
                   .joint_reference = std::move(refs.joints),
                   .ik_health = health,
                   .controller = std::move(controller),
+                  .endpoint = endpoint_controller,
                   .options = std::move(options)};
+}
+
+void select_target(BuiltRun& run, const RunSpec& spec, int active) {
+  const auto* multi = std::get_if<MultiTargetReachingTask>(&spec.task.settings);
+  if (!run.endpoint || !multi)
+    throw std::invalid_argument(
+        "select_target: needs an endpoint controller and a multi_target_reaching task");
+  MultiTargetReachingTask chosen = *multi;
+  chosen.active = active;
+  run.endpoint->set_target(active_target(chosen));
 }
 
 ControlledRun simulate_run(const RunSpec& spec, const StateLog* recording) {

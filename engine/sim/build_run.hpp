@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "engine/control/controller.hpp"
+#include "engine/control/reaching_controllers.hpp"
 #include "engine/model/arm_model.hpp"
 #include "engine/plan/conversion.hpp"
 #include "engine/plan/reference.hpp"
@@ -23,6 +24,9 @@ struct BuiltRun {
   std::shared_ptr<const JointReference> joint_reference;
   IkReferenceHealth ik_health;  ///< samples = 0 unless converted by IK
   std::unique_ptr<Controller> controller;
+  /// `controller` as an endpoint (reaching) controller, null for the others: select_target
+  /// retargets it.
+  EndpointController* endpoint{nullptr};
   ControlledOptions options;
 };
 
@@ -30,6 +34,12 @@ struct BuiltRun {
 /// task follows; it must carry `tip` resp. `q`. Throws std::invalid_argument naming the
 /// problem (a missing recording or channel, a vector of the wrong size, an invalid gain).
 BuiltRun build_run(const RunSpec& spec, const StateLog* recording = nullptr);
+
+/// Make target `active` of the spec's multi_target_reaching task the one an endpoint controller
+/// drives to (its shaped state stays continuous; see EndpointController::set_target). Throws
+/// std::invalid_argument without an endpoint controller, for another task type or an index
+/// out of range.
+void select_target(BuiltRun& run, const RunSpec& spec, int active);
 
 /// Build and simulate.
 ControlledRun simulate_run(const RunSpec& spec, const StateLog* recording = nullptr);

@@ -40,10 +40,12 @@ constexpr std::pair<const char*, ControllerType> kControllers[] = {
     {"computed_torque", ControllerType::computed_torque},
     {"inverse_dynamics_pd", ControllerType::inverse_dynamics_pd},
     {"joint_pd", ControllerType::joint_pd},
-    {"mpc", ControllerType::mpc}};
-constexpr const char* kEndpointControllers[] = {"virtual_spring_damper", "time_varying_stiffness",
-                                                "online_shaping", "position_dependent_shaping",
-                                                "adaptive_shaping"};
+    {"mpc", ControllerType::mpc},
+    {"virtual_spring_damper", ControllerType::virtual_spring_damper},
+    {"time_varying_stiffness", ControllerType::time_varying_stiffness},
+    {"online_shaping", ControllerType::online_shaping},
+    {"position_dependent_shaping", ControllerType::position_dependent_shaping},
+    {"adaptive_shaping", ControllerType::adaptive_shaping}};
 
 // The enumerations name the variants' alternatives, in order.
 static_assert(std::size(kTaskTypes) == std::variant_size_v<TaskSettings>);
@@ -74,13 +76,10 @@ const char* to_string(ControllerType type) {
   return enum_name(type, kControllers);
 }
 ControllerType parse_controller_type(std::string_view name) {
-  for (const char* e : kEndpointControllers)
-    if (name == e)
-      throw std::invalid_argument("controller type '" + std::string(name) +
-                                  "' is an endpoint (reaching) controller of the reference "
-                                  "implementation and is not supported yet (supported: "
-                                  "computed_torque, inverse_dynamics_pd, joint_pd, mpc)");
   return parse_enum(name, "controller type", kControllers);
+}
+bool is_endpoint_controller(ControllerType type) {
+  return type >= ControllerType::virtual_spring_damper;
 }
 
 }  // namespace skelarm

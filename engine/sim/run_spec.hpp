@@ -14,6 +14,8 @@
 #include <variant>
 #include <vector>
 
+#include "engine/control/reaching_controllers.hpp"
+#include "engine/control/reference_shaping.hpp"
 #include "engine/model/arm_model.hpp"
 #include "engine/model/ik.hpp"
 #include "engine/plan/curves.hpp"
@@ -179,17 +181,39 @@ struct MpcSettings {
   bool operator==(const MpcSettings&) const = default;
 };
 
+/// The largest MPC horizon a run accepts (steps): its workspaces grow with the horizon.
+inline constexpr int kMaxMpcHorizon = 10000;
+
+// The endpoint ("reaching") controllers' settings are the engine's own structs
+// (VirtualSpringDamperSettings, TimeVaryingStiffnessSettings in reaching_controllers.hpp;
+// OnlineShapingSettings, PositionDependentShapingSettings, AdaptiveShapingSettings in
+// reference_shaping.hpp). They drive the tip to the task's target without a joint reference.
+
 /// The controller types, in the order of ControllerSettings' alternatives.
-enum class ControllerType { computed_torque, inverse_dynamics_pd, joint_pd, mpc };
+enum class ControllerType {
+  computed_torque,
+  inverse_dynamics_pd,
+  joint_pd,
+  mpc,
+  virtual_spring_damper,
+  time_varying_stiffness,
+  online_shaping,
+  position_dependent_shaping,
+  adaptive_shaping
+};
 /// The name a scenario file uses ("computed_torque", …).
 const char* to_string(ControllerType type);
-/// Inverse of to_string; throws std::invalid_argument (the reference implementation's
-/// endpoint controllers get a message saying they are not supported yet).
+/// Inverse of to_string; throws std::invalid_argument listing the valid names.
 ControllerType parse_controller_type(std::string_view name);
+/// True for the endpoint controllers (virtual_spring_damper … adaptive_shaping), which need a
+/// task with a target and follow no joint reference.
+bool is_endpoint_controller(ControllerType type);
 
 /// One alternative per ControllerType.
 using ControllerSettings =
-    std::variant<ComputedTorqueSettings, InverseDynamicsPdSettings, JointPdSettings, MpcSettings>;
+    std::variant<ComputedTorqueSettings, InverseDynamicsPdSettings, JointPdSettings, MpcSettings,
+                 VirtualSpringDamperSettings, TimeVaryingStiffnessSettings, OnlineShapingSettings,
+                 PositionDependentShapingSettings, AdaptiveShapingSettings>;
 
 /// The controller's own arm model differs from the plant by these factors (model-error studies).
 struct ModelError {

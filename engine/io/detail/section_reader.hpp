@@ -221,6 +221,28 @@ struct FileKeys<MpcSettings> {
       "tau_max", "limit_weight", "max_iter",  "hard_limits", "endpoint_weight"};
 };
 
+template <>
+struct FileKeys<VirtualSpringDamperSettings> {
+  static constexpr std::string_view keys[] = {"k_task", "d_task", "c_joint"};
+};
+template <>
+struct FileKeys<TimeVaryingStiffnessSettings> {
+  static constexpr std::string_view keys[] = {"k0", "alpha", "zeta1", "c_joint"};
+};
+template <>
+struct FileKeys<OnlineShapingSettings> {
+  static constexpr std::string_view keys[] = {"k_task", "d_task", "c_joint", "r", "t1", "t2"};
+};
+template <>
+struct FileKeys<PositionDependentShapingSettings> {
+  static constexpr std::string_view keys[] = {"k_task", "d_task", "c_joint", "a", "t1", "t2"};
+};
+template <>
+struct FileKeys<AdaptiveShapingSettings> {
+  static constexpr std::string_view keys[] = {"k_task",  "d_task", "c_joint", "epsilon",
+                                              "t_adapt", "t1",     "t2"};
+};
+
 /// The keys of a task-space task's conversion to joint space (TaskToJoints).
 constexpr std::string_view kConversionKeys[] = {"conversion", "ik_method", "reference_dt",
                                                 "damping", "k_task"};
@@ -291,8 +313,9 @@ std::vector<KeyHint> other_type_hints(Enum chosen, std::string_view what) {
 TaskSpec read_task(TableReader& t, const SkeletonSpec& skeleton,
                    const std::filesystem::path& base_dir);
 
-/// [controller] of a scenario file (or of a [controller] override); n is the joint count.
-ControllerSpec read_controller(TableReader& t, std::size_t n);
+/// [controller] of a scenario file (or of a [controller] override); n is the joint count. An
+/// endpoint controller with a task without a target is an error at controller.type.
+ControllerSpec read_controller(TableReader& t, std::size_t n, TaskType task);
 
 /// `file` relative to `base_dir` unless absolute.
 std::filesystem::path resolve_file(const std::filesystem::path& base_dir, const std::string& file);

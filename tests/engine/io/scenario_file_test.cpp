@@ -35,6 +35,15 @@ using skelarm::test::task_file;
 using skelarm::test::task_of;
 using skelarm::test::with_task;
 
+// Every controller type, in the order of the messages that list them.
+constexpr const char* kControllerTypes =
+    "computed_torque, inverse_dynamics_pd, joint_pd, mpc, virtual_spring_damper, "
+    "time_varying_stiffness, online_shaping, position_dependent_shaping, adaptive_shaping";
+const std::string kControllerTypesQuoted =
+    "\"computed_torque\", \"inverse_dynamics_pd\", \"joint_pd\", \"mpc\", "
+    "\"virtual_spring_damper\", \"time_varying_stiffness\", \"online_shaping\", "
+    "\"position_dependent_shaping\", \"adaptive_shaping\"";
+
 fs::path examples_dir() {
   return skelarm::test::reference_path("examples");
 }
@@ -120,11 +129,11 @@ TEST_CASE("reference examples: scenarios load unchanged, robots and endpoint con
   CHECK(task_of<PeriodicCurveTask>(rose).curve.a == 0.2);
   CHECK(task_of<PeriodicCurveTask>(rose).curve.period == 10.0);
 
-  // The reference implementation's endpoint controller: the engine's "not supported" message.
-  CHECK(example_error("multi_target.toml") ==
-        "multi_target.toml:33:8: controller.type: controller type 'virtual_spring_damper' is an "
-        "endpoint (reaching) controller of the reference implementation and is not supported "
-        "yet (supported: computed_torque, inverse_dynamics_pd, joint_pd, mpc)");
+  // The reference implementation's endpoint controller, with its gains.
+  const Scenario multi = load_scenario(examples_dir() / "multi_target.toml");
+  CHECK(controller_of<skelarm::VirtualSpringDamperSettings>(multi) ==
+        skelarm::VirtualSpringDamperSettings{.k_task = 150.0, .d_task = 25.0, .c_joint = 0.0});
+  CHECK(task_of<skelarm::MultiTargetReachingTaskSpec>(multi).active == 0);
   // Robot files (load_robot reads them) are not scenarios: they have no task.
   for (const char* robot : {"simple_robot.toml", "base_offset_robot.toml", "four_dof_robot.toml"})
     CHECK(example_error(robot) ==
@@ -412,24 +421,20 @@ limits = [10, -10]
        "bad.toml:18:1: disturbance[0].force: missing required key; expected 2 numbers [x, y]"},
       {kTwoLinks + "[task]\ntype = \"reaching\"\ntarget = [1, 1]\n",
        "bad.toml:1:1: controller: missing required section; expected a [controller] table with "
-       "type = one of \"computed_torque\", \"inverse_dynamics_pd\", \"joint_pd\", \"mpc\""},
+       "type = one of " +
+           kControllerTypesQuoted},
       {kTwoLinks + "[task]\ntype = \"reaching\"\ntarget = [1, 1]\n[controller]\nkp = 1\n",
-       "bad.toml:14:1: controller.type: missing required key; expected one of "
-       "\"computed_torque\", \"inverse_dynamics_pd\", \"joint_pd\", \"mpc\""},
+       "bad.toml:14:1: controller.type: missing required key; expected one of " +
+           kControllerTypesQuoted},
       {"[task]\ntype = \"reaching\"\n",
        "bad.toml:1:1: skeleton: missing required key; expected a [skeleton] table with "
        "[[skeleton.link]] entries (or the legacy flat layout: top-level [[link]] entries)"},
       // Enumerations.
       {kMinimal.substr(0, kMinimal.rfind("type = ")) + "type = \"pd\"\n",
-       "bad.toml:17:8: controller.type: unknown controller type 'pd' (expected one of "
-       "computed_torque, inverse_dynamics_pd, joint_pd, mpc)"},
+       "bad.toml:17:8: controller.type: unknown controller type 'pd' (expected one of " +
+           std::string(kControllerTypes) + ")"},
       {kMinimal.substr(0, kMinimal.rfind("type = ")) + "type = 3\n",
-       "bad.toml:17:8: controller.type: expected one of \"computed_torque\", "
-       "\"inverse_dynamics_pd\", \"joint_pd\", \"mpc\", got 3"},
-      {kMinimal.substr(0, kMinimal.rfind("type = ")) + "type = \"adaptive_shaping\"\n",
-       "bad.toml:17:8: controller.type: controller type 'adaptive_shaping' is an endpoint "
-       "(reaching) controller of the reference implementation and is not supported yet "
-       "(supported: computed_torque, inverse_dynamics_pd, joint_pd, mpc)"},
+       "bad.toml:17:8: controller.type: expected one of " + kControllerTypesQuoted + ", got 3"},
       // Syntax (toml++'s description, at its position) and encoding.
       {kMinimal + "[task\n",
        "bad.toml:18:6: Error while parsing table header: expected ']', saw '\\n'"},
@@ -588,9 +593,14 @@ TEST_CASE("located errors: [controller] by type", "[io][scenario]") {
        "bad.toml:16:6: controller.kp: not used by controller type \"mpc\" (it is a key of: "
        "computed_torque, inverse_dynamics_pd, joint_pd)"},
       {controller("type = \"mpc\"\nhorizon = 0\n"),
-       "bad.toml:16:11: controller.horizon: expected an integer >= 1, got 0"},
+       "bad.toml:16:11: controller.horizon: expected an integer in [1, 10000], got 0"},
       {controller("type = \"mpc\"\nhorizon = 2.5\n"),
-       "bad.toml:16:11: controller.horizon: expected an integer >= 1, got 2.5"},
+       "bad.toml:16:11: controller.horizon: expected an integer in [1, 10000], got 2.5"},
+      // The horizon sizes the solver's workspaces: a huge one is refused, not allocated.
+      {controller("type = \"mpc\"\nhorizon = 2e9\n"),
+       "bad.toml:16:11: controller.horizon: expected an integer in [1, 10000], got 2e+09"},
+      {controller("type = \"mpc\"\nhorizon = 10001\n"),
+       "bad.toml:16:11: controller.horizon: expected an integer in [1, 10000], got 10001"},
       {controller("type = \"mpc\"\nmax_iter = 0\n"),
        "bad.toml:16:12: controller.max_iter: expected an integer >= 1, got 0"},
       {controller("type = \"mpc\"\ntau_max = 0\n"),
@@ -610,6 +620,102 @@ TEST_CASE("located errors: [controller] by type", "[io][scenario]") {
        "inertia_scale"},
       {controller("type = \"mpc\"\n[controller.model_error]\ninertia_scale = -1\n"),
        "bad.toml:17:17: controller.model_error.inertia_scale: expected a number > 0, got -1"},
+  });
+}
+
+TEST_CASE("[controller]: the endpoint (reaching) controllers' keys and defaults",
+          "[io][scenario][reaching]") {
+  const auto controller = [](const std::string& body) {
+    return parse_scenario(
+               kTwoLinks + "[task]\ntype = \"reaching\"\ntarget = [1, 1]\n[controller]\n" + body,
+               "c.toml")
+        .controller;
+  };
+  using namespace skelarm;
+  // The defaults of scenario-format.md's table.
+  CHECK(controller("type = \"virtual_spring_damper\"\n").settings ==
+        ControllerSettings{VirtualSpringDamperSettings{.k_task = 150, .d_task = 25, .c_joint = 0}});
+  CHECK(controller("type = \"time_varying_stiffness\"\n").settings ==
+        ControllerSettings{
+            TimeVaryingStiffnessSettings{.k0 = 150, .alpha = 6, .zeta1 = 0.15, .c_joint = 0}});
+  CHECK(controller("type = \"online_shaping\"\n").settings ==
+        ControllerSettings{OnlineShapingSettings{
+            .k_task = 150, .d_task = 25, .c_joint = 0, .r = 0.5, .t1 = 0.2, .t2 = 0.2}});
+  CHECK(controller("type = \"position_dependent_shaping\"\n").settings ==
+        ControllerSettings{PositionDependentShapingSettings{
+            .k_task = 150, .d_task = 25, .c_joint = 0, .a = 0.01, .t1 = 0.2, .t2 = 0.2}});
+  CHECK(controller("type = \"adaptive_shaping\"\n").settings ==
+        ControllerSettings{AdaptiveShapingSettings{.k_task = 150,
+                                                   .d_task = 25,
+                                                   .c_joint = 0,
+                                                   .epsilon = 0.01,
+                                                   .t_adapt = 5.0,
+                                                   .t1 = 0.2,
+                                                   .t2 = 0.2}});
+  // Every key of every type is read.
+  CHECK(
+      controller("type = \"adaptive_shaping\"\nk_task = 1\nd_task = 2\nc_joint = 3\n"
+                 "epsilon = 0.5\nt_adapt = 4\nt1 = 5\nt2 = 6\n")
+          .settings ==
+      ControllerSettings{AdaptiveShapingSettings{
+          .k_task = 1, .d_task = 2, .c_joint = 3, .epsilon = 0.5, .t_adapt = 4, .t1 = 5, .t2 = 6}});
+  CHECK(controller("type = \"time_varying_stiffness\"\nk0 = 100\nalpha = 4\nzeta1 = 0.2\n"
+                   "c_joint = 1\n")
+            .settings == ControllerSettings{TimeVaryingStiffnessSettings{
+                             .k0 = 100, .alpha = 4, .zeta1 = 0.2, .c_joint = 1}});
+  CHECK(controller("type = \"online_shaping\"\nr = 1\nt1 = 0.1\n").settings ==
+        ControllerSettings{OnlineShapingSettings{.r = 1.0, .t1 = 0.1}});
+  CHECK(controller("type = \"position_dependent_shaping\"\na = 0.2\nt2 = 0.3\n").settings ==
+        ControllerSettings{PositionDependentShapingSettings{.a = 0.2, .t2 = 0.3}});
+  // A multi-target task has a target too.
+  CHECK(parse_scenario(kTwoLinks + "[task]\ntype = \"multi_target_reaching\"\ntargets = [[1, 1]]\n"
+                                   "[controller]\ntype = \"online_shaping\"\n",
+                       "m.toml")
+            .controller.type() == ControllerType::online_shaping);
+}
+
+TEST_CASE("located errors: the endpoint (reaching) controllers", "[io][scenario][reaching]") {
+  const auto controller = [](const std::string& body) {
+    return kTwoLinks + "[task]\ntype = \"reaching\"\ntarget = [1, 1]\n[controller]\n" + body;
+  };
+  // [controller] is line 14; its body starts at line 15.
+  check_errors({
+      {controller("type = \"virtual_spring_damper\"\nk_task = -1\n"),
+       "bad.toml:16:10: controller.k_task: expected a number >= 0, got -1"},
+      {controller("type = \"time_varying_stiffness\"\nalpha = \"fast\"\n"),
+       "bad.toml:16:9: controller.alpha: expected a number >= 0, got a string \"fast\""},
+      {controller("type = \"online_shaping\"\nr = 0\n"),
+       "bad.toml:16:5: controller.r: expected a number > 0 and <= 1, got 0"},
+      {controller("type = \"online_shaping\"\nr = 1.5\n"),
+       "bad.toml:16:5: controller.r: expected a number > 0 and <= 1, got 1.5"},
+      {controller("type = \"online_shaping\"\nt1 = 0\n"),
+       "bad.toml:16:6: controller.t1: expected a number > 0, got 0"},
+      {controller("type = \"position_dependent_shaping\"\na = 0\n"),
+       "bad.toml:16:5: controller.a: expected a number > 0, got 0"},
+      {controller("type = \"adaptive_shaping\"\nepsilon = 1\n"),
+       "bad.toml:16:11: controller.epsilon: expected a number > 0 and < 1, got 1"},
+      {controller("type = \"adaptive_shaping\"\nt_adapt = -2\n"),
+       "bad.toml:16:11: controller.t_adapt: expected a number > 0, got -2"},
+      // Keys of other types, and an unknown key.
+      {controller("type = \"virtual_spring_damper\"\nk0 = 100\n"),
+       "bad.toml:16:6: controller.k0: not used by controller type \"virtual_spring_damper\" (it "
+       "is a key of: time_varying_stiffness)"},
+      {controller("type = \"time_varying_stiffness\"\nk_task = 100\n"),
+       "bad.toml:16:10: controller.k_task: not used by controller type \"time_varying_stiffness\" "
+       "(it is a key of: virtual_spring_damper, online_shaping, position_dependent_shaping, "
+       "adaptive_shaping)"},
+      {controller("type = \"online_shaping\"\nepsilon = 0.1\n"),
+       "bad.toml:16:11: controller.epsilon: not used by controller type \"online_shaping\" (it "
+       "is a key of: adaptive_shaping)"},
+      {controller("type = \"adaptive_shaping\"\nkp = 1\n"),
+       "bad.toml:16:6: controller.kp: not used by controller type \"adaptive_shaping\" (it is a "
+       "key of: computed_torque, inverse_dynamics_pd, joint_pd)"},
+      // An endpoint controller needs a task with a target.
+      {kTwoLinks + "[task]\ntype = \"periodic_curve\"\ncurve = \"circle\"\n[controller]\n"
+                   "type = \"adaptive_shaping\"\n",
+       "bad.toml:15:8: controller.type: controller type \"adaptive_shaping\" is an endpoint "
+       "(reaching) controller and needs a task with a target (reaching, "
+       "multi_target_reaching), got task type \"periodic_curve\""},
   });
 }
 

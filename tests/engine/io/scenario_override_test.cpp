@@ -113,7 +113,7 @@ TEST_CASE("override_section replaces one whole section, defaults included", "[io
 
 TEST_CASE("override errors are located in the override file", "[io][scenario]") {
   CHECK(override_error("controller", "[controller]\ntype = \"mpc\"\nhorizon = 0\n") ==
-        "over.toml:3:11: controller.horizon: expected an integer >= 1, got 0");
+        "over.toml:3:11: controller.horizon: expected an integer in [1, 10000], got 0");
   CHECK(override_error("controller", "[controller]\ntype = \"joint_pd\"\nkp = [1, 2, 3]\n") ==
         "over.toml:3:6: controller.kp: expected a number >= 0 or an array of 2 numbers (one per "
         "joint), got an array of 3 values");

@@ -307,6 +307,34 @@ TEST_CASE("round trip: hand-built scenarios covering every field", "[io][scenari
                     .model_error = {}};
     check_round_trip(s);
   }
+  SECTION("each endpoint (reaching) controller, defaults and non-default gains") {
+    Scenario s = base;  // a reaching task: the endpoint controllers need its target
+    const std::vector<skelarm::ControllerSettings> endpoint = {
+        skelarm::VirtualSpringDamperSettings{},
+        skelarm::VirtualSpringDamperSettings{.k_task = 90.5, .d_task = 0.0, .c_joint = 2.0},
+        skelarm::TimeVaryingStiffnessSettings{},
+        skelarm::TimeVaryingStiffnessSettings{
+            .k0 = 100.0, .alpha = 4.0, .zeta1 = 0.2, .c_joint = 0.1},
+        skelarm::OnlineShapingSettings{},
+        skelarm::OnlineShapingSettings{
+            .k_task = 80.0, .d_task = 12.0, .c_joint = 0.3, .r = 1.0, .t1 = 0.05, .t2 = 0.3},
+        skelarm::PositionDependentShapingSettings{},
+        skelarm::PositionDependentShapingSettings{
+            .k_task = 70.0, .d_task = 11.0, .c_joint = 0.0, .a = 1e-3, .t1 = 0.1, .t2 = 0.4},
+        skelarm::AdaptiveShapingSettings{},
+        skelarm::AdaptiveShapingSettings{.k_task = 60.0,
+                                         .d_task = 10.0,
+                                         .c_joint = 0.5,
+                                         .epsilon = 0.05,
+                                         .t_adapt = 2.5,
+                                         .t1 = 0.15,
+                                         .t2 = 0.25}};
+    for (const skelarm::ControllerSettings& c : endpoint) {
+      s.controller = {.settings = c, .model_error = {.inertia_scale = 1.25}};
+      INFO(skelarm::to_string(s.controller.type()));
+      check_round_trip(s);
+    }
+  }
   SECTION("one link and four links") {
     Scenario one = base;
     one.skeleton.links.resize(1);

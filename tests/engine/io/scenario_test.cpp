@@ -79,12 +79,13 @@ TEST_CASE("a start outside the limits is clamped with a warning", "[scenario]") 
 }
 
 TEST_CASE("scenario building errors name the problem", "[scenario][errors]") {
-  CHECK_THROWS_WITH(
-      parse_controller_type("virtual_spring_damper"),
-      Catch::Contains("endpoint (reaching) controller") && Catch::Contains("not supported yet"));
+  CHECK(parse_controller_type("virtual_spring_damper") == ControllerType::virtual_spring_damper);
+  CHECK(parse_controller_type("adaptive_shaping") == ControllerType::adaptive_shaping);
   CHECK_THROWS_WITH(parse_controller_type("pid"),
                     "unknown controller type 'pid' (expected one of computed_torque, "
-                    "inverse_dynamics_pd, joint_pd, mpc)");
+                    "inverse_dynamics_pd, joint_pd, mpc, virtual_spring_damper, "
+                    "time_varying_stiffness, online_shaping, position_dependent_shaping, "
+                    "adaptive_shaping)");
   CHECK_THROWS_WITH(parse_task_type("reach"), Catch::StartsWith("unknown task type 'reach'"));
   Scenario s = reach_scenario();
   s.task.settings = MultiTargetReachingTaskSpec{.targets = {TargetSpec{{1.2, 0.4}}}, .active = 3};
