@@ -179,6 +179,17 @@ RunMetrics run_metrics(const MetricsInput& in, const std::vector<double>& t, Rea
   return run;
 }
 
+/// An endpoint (reaching) controller's log: it has the spring equilibrium and no joint
+/// reference.
+bool endpoint_controlled(const StateLog& log) {
+  const int e = log.find("equilibrium");
+  return e >= 0 && log.info(e).width == 2;
+}
+
+constexpr const char* kNoJointReference =
+    "the run has no joint reference: an endpoint (reaching) controller drives the tip to the "
+    "target (the log has an 'equilibrium' channel and no 'q_ref')";
+
 /// The joint error: the `error` channel, else q_ref − q.
 TrackingError joint_error(const StateLog& log, const Channels& c, int n, Reasons& why) {
   const std::vector<double>& t = log.time();
@@ -194,7 +205,8 @@ TrackingError joint_error(const StateLog& log, const Channels& c, int n, Reasons
       diff[i] = qr[i] - q[i];
     e.stats = checked_statistics(t, diff, n, "q_ref - q", reason);
   } else {
-    reason = "the log has neither an 'error' nor a 'q_ref' channel";
+    reason = endpoint_controlled(log) ? kNoJointReference
+                                      : "the log has neither an 'error' nor a 'q_ref' channel";
   }
   if (!e.stats) error_reasons(why, "joint_error", reason);
   return e;
@@ -244,6 +256,9 @@ TrackingError endpoint_error(const MetricsInput& in, const Channels& c, const En
     e.stats = checked_statistics(t, diff, 2, in.task != nullptr ? "the task reference" : "p(q_ref)",
                                  reason);
     if (!e.stats) reason = "the endpoint error against " + reason;
+  } else if (endpoint_controlled(in.log)) {
+    reason = std::string(kNoJointReference) +
+             "; no planned endpoint path either: the endpoint block measures against the target";
   } else {
     reason = "the task has no task-space reference and the log no 'q_ref' channel";
   }

@@ -213,11 +213,14 @@ struct ControllerWriter {
     w.key("hard_limits", boolean(c.hard_limits));
     w.key("endpoint_weight", number(c.endpoint_weight));
   }
-  void operator()(const VirtualSpringDamperSettings& c) const {
+  /// k_task, d_task, c_joint of the task-space spring-damper.
+  template <class Spring>
+  void spring(const Spring& c) const {
     w.key("k_task", number(c.k_task));
     w.key("d_task", number(c.d_task));
     w.key("c_joint", number(c.c_joint));
   }
+  void operator()(const VirtualSpringDamperSettings& c) const { spring(c); }
   void operator()(const TimeVaryingStiffnessSettings& c) const {
     w.key("k0", number(c.k0));
     w.key("alpha", number(c.alpha));
@@ -227,9 +230,7 @@ struct ControllerWriter {
   /// k_task, d_task, c_joint, t1, t2 of the shaping controllers.
   template <class Shaping>
   void spring_and_lags(const Shaping& c) const {
-    w.key("k_task", number(c.k_task));
-    w.key("d_task", number(c.d_task));
-    w.key("c_joint", number(c.c_joint));
+    spring(c);
     w.key("t1", number(c.t1));
     w.key("t2", number(c.t2));
   }

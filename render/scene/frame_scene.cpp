@@ -282,6 +282,18 @@ void add_reference_point(ItemWriter& w, const FrameSetup& setup, const FrameStat
              .color = palette::reference});
 }
 
+// The endpoint controller's spring equilibrium: a small cyan disk with a black outline (a
+// target is a coloured ring with a dot; the reference point a grey ring).
+void add_equilibrium(ItemWriter& w, const FrameSetup& setup, const FrameState& state) {
+  if (!state.equilibrium) return;
+  const Vec2 c = to_vec2(*state.equilibrium);
+  w.add(Disk{.center = c, .radius_px = setup.style.equilibrium_px, .color = palette::equilibrium});
+  w.add(Ring{.center = c,
+             .radius_px = setup.style.equilibrium_px,
+             .width_px = setup.style.equilibrium_line_px,
+             .color = colors::black});
+}
+
 // The active disturbance force as an arrow from the endpoint, scaled to a readable length,
 // labelled with its magnitude.
 void add_force(ItemWriter& w, const FrameSetup& setup, const FrameState& state,
@@ -343,6 +355,7 @@ void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const Frame
   add_base(w, arm, setup, *state.kin);
   add_arm(w, arm, setup, *state.kin);
   add_reference_point(w, setup, state);
+  add_equilibrium(w, setup, state);
   add_force(w, setup, state, *state.kin);
   add_caption(w, setup, state, metrics);
 }

@@ -39,6 +39,8 @@ struct ArmStyle {
   double hatch_px{1.0};               ///< width of a hatch stroke
   double reference_dot_px{3.0};       ///< radius of the ring at the current reference p_r(t)
   double reference_dot_line_px{1.5};  ///< stroke of that ring
+  double equilibrium_px{3.0};         ///< radius of the spring equilibrium's disk
+  double equilibrium_line_px{1.0};    ///< stroke of its black outline
   double force_line_px{3.0};          ///< shaft width of the disturbance arrow
   double force_head_px{12.0};         ///< head length of the disturbance arrow
   double force_label_gap_px{6.0};     ///< from the arrow's tip to its magnitude label
@@ -73,6 +75,8 @@ struct FrameState {
   std::span<const Vec2> trail;     ///< endpoint positions so far (world), newest last
   Eigen::Vector2d force{Eigen::Vector2d::Zero()};  ///< active disturbance force (N)
   std::optional<Eigen::Vector2d> reference_point;  ///< p_r(t) when the task has a reference
+  /// The spring equilibrium of an endpoint controller (the log's `equilibrium` channel).
+  std::optional<Eigen::Vector2d> equilibrium;
   std::optional<double> error;  ///< endpoint error for the caption (m); nullopt = not shown
 };
 

@@ -161,6 +161,10 @@ FrameSequence::FrameSequence(const RenderInput& input, const SceneOptions& optio
   times_ = frame_times(log.time(), options.fps);
   q_.resize(n);
   f_.setZero(2);
+  if (const int e = log.find("equilibrium"); e >= 0 && log.info(e).width == 2) {
+    equilibrium_channel_ = e;
+    equilibrium_.setZero(2);
+  }
   trail_ = Trail(setup_.view, kThinPx);
   state_.kin = &kin_;
 }
@@ -175,6 +179,11 @@ void FrameSequence::state_at(double t) {
   if (f_channel_ >= 0) {
     const std::size_t k = cursor_.a >= 1.0 ? cursor_.k + 1 : cursor_.k;
     state_.force = log.at(f_channel_, std::min(k, log.frames() - 1));
+  }
+  state_.equilibrium.reset();
+  if (equilibrium_channel_ >= 0) {
+    interpolate_row(log, equilibrium_channel_, cursor_, equilibrium_);
+    state_.equilibrium = Eigen::Vector2d(equilibrium_[0], equilibrium_[1]);
   }
   const Eigen::Vector2d tip = kin_.endpoint();
   error_.reset();

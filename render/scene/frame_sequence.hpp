@@ -85,8 +85,9 @@ class FrameSequence {
   FrameSetup setup_;
   std::vector<double> times_;
   int q_channel_{-1}, f_channel_{-1};
+  int equilibrium_channel_{-1};  ///< an endpoint controller's `equilibrium`, or -1
   TimeCursor cursor_{};
-  Eigen::VectorXd q_, f_;
+  Eigen::VectorXd q_, f_, equilibrium_;
   Kinematics kin_;
   Trail trail_;
   long last_{-1};

@@ -35,5 +35,7 @@ inline constexpr Color base{90, 90, 90};            ///< the fixed base
 inline constexpr Color force{200, 0, 0};            ///< disturbance force arrow
 inline constexpr Color start{44, 160, 44};          ///< start marker (tab:green)
 inline constexpr Color caption_box{245, 245, 245};  ///< frame caption background
+/// The moving spring equilibrium of an endpoint controller (tab:cyan, outlined in black).
+inline constexpr Color equilibrium{23, 190, 207};
 
 }  // namespace skelarm::render::palette

@@ -17,13 +17,20 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstdlib>
+#include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "engine/control/reaching_controllers.hpp"
+#include "engine/control/reference_shaping.hpp"
 #include "engine/model/arm_model.hpp"
 #include "engine/model/dynamics.hpp"
 #include "engine/model/dynamics_derivatives.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/sim/integrators.hpp"
+#include "engine/sim/simulate.hpp"
+#include "support/skip.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "the no-allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"
@@ -283,5 +290,95 @@ TEST_CASE("the semi-implicit Euler step allocates nothing", "[nomalloc]") {
     REQUIRE(failures == 0);
     REQUIRE(allocations == 0);
     REQUIRE(state.q.allFinite());
+  }
+}
+
+namespace {
+
+/// Each endpoint (reaching) controller on `arm`, for a run of `steps` steps of dt.
+std::vector<std::unique_ptr<skelarm::EndpointController>> reaching_controllers(
+    const skelarm::ArmModel& arm, double dt, long steps) {
+  const Eigen::Vector2d target(0.2, 0.6);
+  const skelarm::ReachingTiming timing{.dt = dt, .steps = steps};
+  std::vector<std::unique_ptr<skelarm::EndpointController>> out;
+  out.push_back(std::make_unique<skelarm::VirtualSpringDamper>(
+      arm, target, skelarm::VirtualSpringDamperSettings{.c_joint = 0.5}));
+  out.push_back(std::make_unique<skelarm::TimeVaryingStiffness>(
+      arm, target, skelarm::TimeVaryingStiffnessSettings{.c_joint = 0.5}));
+  out.push_back(std::make_unique<skelarm::OnlineShaping>(arm, target,
+                                                         skelarm::OnlineShapingSettings{}, timing));
+  out.push_back(std::make_unique<skelarm::PositionDependentShaping>(
+      arm, target, skelarm::PositionDependentShapingSettings{}, timing));
+  out.push_back(std::make_unique<skelarm::AdaptiveShaping>(
+      arm, target, skelarm::AdaptiveShapingSettings{}, timing));
+  return out;
+}
+
+/// The allocations of one simulate_controlled run of `steps` steps with controller `index`.
+long run_allocations(const skelarm::ArmModel& arm, std::size_t index, long steps,
+                     std::string& name) {
+  constexpr double dt = 0.002;
+  auto controllers = reaching_controllers(arm, dt, steps);
+  skelarm::EndpointController& c = *controllers[index];
+  name = c.name();
+  skelarm::ControlledOptions o;
+  o.duration = static_cast<double>(steps) * dt;
+  o.dt = dt;
+  const skelarm::RobotState start{Eigen::VectorXd::Constant(arm.dof(), 0.3),
+                                  Eigen::VectorXd::Zero(arm.dof())};
+  AllocationCounter counter;
+  const skelarm::ControlledRun run = skelarm::simulate_controlled(arm, start, c, o);
+  const long allocations = counter.allocations();
+  REQUIRE(run.status == skelarm::RunStatus::ok);
+  REQUIRE(run.log.frames() == static_cast<std::size_t>(steps) + 1);
+  keep(run);
+  return allocations;
+}
+
+}  // namespace
+
+TEST_CASE("the reaching controllers' steps allocate nothing", "[nomalloc][reaching]") {
+  if (!SKELARM_COUNTING_MALLOC) {
+    SKELARM_SKIP("the counting allocator needs glibc without ASan");
+    return;
+  }
+  for (int n : {2, 4}) {
+    const skelarm::ArmModel arm = test_arm(n, false, Eigen::Vector2d::Zero());
+    SECTION("update and control, " + std::to_string(n) + " joints") {
+      auto controllers = reaching_controllers(arm, 0.002, 1000);
+      for (auto& c : controllers) {
+        INFO(c->name() << ", n = " << n);
+        skelarm::RobotState state{Eigen::VectorXd::Constant(n, 0.3),
+                                  Eigen::VectorXd::Constant(n, 0.1)};
+        Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
+        c->reset(0.0, state);
+        long allocations = -1;
+        {
+          NoMallocScope scope;
+          for (int k = 0; k < 200; ++k) {
+            const double t = 0.002 * k;
+            c->update(t, state);
+            c->control(t, state, tau);
+            state.q += 1e-4 * Eigen::VectorXd::Ones(n);  // a new pose each step
+          }
+          keep(tau);
+          allocations = scope.allocations();
+        }
+        CHECK(allocations == 0);
+        CHECK(tau.allFinite());
+        CHECK(tau.cwiseAbs().maxCoeff() > 0.0);
+      }
+    }
+    SECTION("simulate_controlled: as many allocations for 2000 steps as for 200, " +
+            std::to_string(n) + " joints") {
+      for (std::size_t i = 0; i < 5; ++i) {
+        std::string name;
+        const long short_run = run_allocations(arm, i, 200, name);
+        const long long_run = run_allocations(arm, i, 2000, name);
+        INFO(name << ", n = " << n << ": " << short_run << " and " << long_run << " allocations");
+        CHECK(long_run == short_run);
+        CHECK(short_run > 0);  // setting up the log allocates: the counter sees it
+      }
+    }
   }
 }

@@ -80,8 +80,10 @@ void check_errors(const std::vector<ErrorCase>& cases) {
 
 }  // namespace
 
-TEST_CASE("reference examples: scenarios load unchanged, robots and endpoint controllers don't",
-          "[io][scenario]") {
+TEST_CASE(
+    "reference examples: scenarios load unchanged (multi_target.toml's endpoint controller too), "
+    "robots don't",
+    "[io][scenario]") {
   if (!have_examples()) return;
   int count = 0;
   for (const auto& entry : fs::directory_iterator(examples_dir()))
@@ -710,6 +712,9 @@ TEST_CASE("located errors: the endpoint (reaching) controllers", "[io][scenario]
       {controller("type = \"adaptive_shaping\"\nkp = 1\n"),
        "bad.toml:16:6: controller.kp: not used by controller type \"adaptive_shaping\" (it is a "
        "key of: computed_torque, inverse_dynamics_pd, joint_pd)"},
+      {controller("type = \"virtual_spring_damper\"\nk_taks = 3\n"),
+       "bad.toml:16:1: controller.k_taks: unknown key; expected one of: type, k_task, d_task, "
+       "c_joint, model_error"},
       // An endpoint controller needs a task with a target.
       {kTwoLinks + "[task]\ntype = \"periodic_curve\"\ncurve = \"circle\"\n[controller]\n"
                    "type = \"adaptive_shaping\"\n",

@@ -41,21 +41,36 @@ Scenario two_links() {
   return s;
 }
 
+/// Adds the bytes of `values` to the FNV-1a 64 hash h.
+void fnv1a(std::uint64_t& h, const std::vector<double>& values) {
+  for (double v : values) {
+    unsigned char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
+    for (unsigned char b : bytes)
+      h = (h ^ b) * 0x100000001b3ULL;
+  }
+}
+
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ULL;
+
 /// FNV-1a 64 over the bytes of the doubles of the deterministic channels (wall-clock MPC solve
 /// times excluded), in the order numpy stores them (row-major, little endian).
 std::uint64_t fingerprint(const StateLog& log) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  const auto add = [&h](const std::vector<double>& values) {
-    for (double v : values) {
-      unsigned char bytes[sizeof v];
-      std::memcpy(bytes, &v, sizeof v);
-      for (unsigned char b : bytes)
-        h = (h ^ b) * 0x100000001b3ULL;
-    }
-  };
-  add(log.time());
+  std::uint64_t h = kFnvOffset;
+  fnv1a(h, log.time());
   for (const char* name : {"q", "dq", "tau", "q_ref", "error", "tip"})
-    add(log.raw(log.index(name)));
+    fnv1a(h, log.raw(log.index(name)));
+  return h;
+}
+
+/// As fingerprint, for the logs of an endpoint (reaching) controller: no q_ref or error, but the
+/// controller's endpoint, equilibrium and, when present, stiffness / apparent_initial.
+std::uint64_t endpoint_fingerprint(const StateLog& log) {
+  std::uint64_t h = kFnvOffset;
+  fnv1a(h, log.time());
+  for (const char* name :
+       {"q", "dq", "tau", "endpoint", "equilibrium", "stiffness", "apparent_initial", "tip"})
+    if (const int c = log.find(name); c >= 0) fnv1a(h, log.raw(c));
   return h;
 }
 
@@ -178,7 +193,9 @@ TEST_CASE("to_run_spec: errors name the problem", "[io][run_spec][errors]") {
 }
 
 TEST_CASE("every example scenario gives the log it gave before the RunSpec", "[io][run_spec]") {
-  // Fingerprints of the logs of the release before to_run_spec (its golden set).
+  // Fingerprints of the logs of the release before to_run_spec (its golden set); the
+  // reaching_comparison_* ones pin the endpoint controllers' runs as first wired (their
+  // numbers are checked against the reference implementation in reaching_conformance_test).
   struct Expected {
     const char* name;
     std::size_t frames;
@@ -197,6 +214,11 @@ TEST_CASE("every example scenario gives the log it gave before the RunSpec", "[i
       {"multi_target", 1001, 0x10c785c1ef84f279ULL},
       {"reach", 1001, 0xbd5c51e1b4e4c34fULL},
       {"reach_4dof", 2501, 0xd93f666ded0f3f2dULL},
+      {"reaching_comparison_adaptive_shaping", 2501, 0xce8760954e94b353ULL},
+      {"reaching_comparison_online_shaping", 2501, 0xab60acbfa79011afULL},
+      {"reaching_comparison_position_dependent_shaping", 2501, 0x61368140f656914fULL},
+      {"reaching_comparison_time_varying_stiffness", 2501, 0xb51f01d42239431dULL},
+      {"reaching_comparison_virtual_spring_damper", 2501, 0x4c37bb608940f931ULL},
       {"rose_4dof", 15001, 0xa1dfca7d978ce494ULL},
   };
   const fs::path dir = fs::path(SKELARM_SOURCE_DIR) / "scenarios";
@@ -214,6 +236,7 @@ TEST_CASE("every example scenario gives the log it gave before the RunSpec", "[i
     const ControlledRun run = simulate_run(to_run_spec(s), recording ? &*recording : nullptr);
     CHECK(run.status == RunStatus::ok);
     CHECK(run.log.frames() == e.frames);
-    CHECK(fingerprint(run.log) == e.fingerprint);
+    const bool endpoint = run.log.find("equilibrium") >= 0;
+    CHECK((endpoint ? endpoint_fingerprint(run.log) : fingerprint(run.log)) == e.fingerprint);
   }
 }

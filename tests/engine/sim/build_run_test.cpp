@@ -125,3 +125,73 @@ TEST_CASE("build_run: errors name the problem", "[build_run][errors]") {
   spec.initial.dq = Eigen::Vector3d::Zero();
   CHECK_THROWS_WITH(build_run(spec), "initial.dq has 3 values but the arm has 2 joints");
 }
+
+TEST_CASE("build_run: the endpoint controllers drive to the task's target, without references",
+          "[build_run][reaching]") {
+  const ControllerSettings endpoint[] = {
+      VirtualSpringDamperSettings{}, TimeVaryingStiffnessSettings{}, OnlineShapingSettings{},
+      PositionDependentShapingSettings{}, AdaptiveShapingSettings{}};
+  const char* producers[] = {"VirtualSpringDamper", "TimeVaryingStiffness",
+                             "OnlineReferenceShaping", "PositionDependentShaping",
+                             "AdaptiveReferenceShaping"};
+  for (std::size_t i = 0; i < std::size(endpoint); ++i) {
+    RunSpec spec = reach_spec();
+    spec.controller.settings = endpoint[i];
+    INFO(to_string(spec.controller.type()));
+    CHECK(is_endpoint_controller(spec.controller.type()));
+    const BuiltRun b = build_run(spec);
+    CHECK(b.task == nullptr);  // no planned path, no IK
+    CHECK(b.joint_reference == nullptr);
+    CHECK(b.ik_health.samples == 0);
+    REQUIRE(b.endpoint != nullptr);
+    CHECK(b.endpoint == b.controller.get());
+    CHECK(b.endpoint->target() == Eigen::Vector2d(0.55, 1.21));
+    const ControlledRun run = simulate_run(spec);
+    CHECK(run.status == RunStatus::ok);
+    CHECK(run.log.producer == producers[i]);
+    CHECK(run.log.find("endpoint") >= 0);
+    CHECK(run.log.find("equilibrium") >= 0);
+    CHECK(run.log.find("q_ref") < 0);
+  }
+  CHECK_FALSE(is_endpoint_controller(ControllerType::mpc));
+  // The shaped equilibrium is advanced on every step but the final frame (ReachingTiming).
+  RunSpec spec = reach_spec();
+  spec.controller.settings = OnlineShapingSettings{};
+  const ControlledRun run = simulate_run(spec);
+  const int eq = run.log.index("equilibrium");
+  const std::size_t last = run.log.frames() - 1;
+  CHECK(run.log.at(eq, last) == run.log.at(eq, last - 1));
+  CHECK(run.log.at(eq, last - 1) != run.log.at(eq, last - 2));
+}
+
+TEST_CASE("build_run: select_target retargets an endpoint controller of a multi-target task",
+          "[build_run][reaching]") {
+  RunSpec spec = reach_spec();
+  spec.task.settings = MultiTargetReachingTask{.targets = {{1.2, 0.4}, {0.3, 1.2}}, .active = 1};
+  spec.controller.settings = VirtualSpringDamperSettings{};
+  BuiltRun b = build_run(spec);
+  REQUIRE(b.endpoint != nullptr);
+  CHECK(b.endpoint->target() == Eigen::Vector2d(0.3, 1.2));  // the active one
+  select_target(b, spec, 0);
+  CHECK(b.endpoint->target() == Eigen::Vector2d(1.2, 0.4));
+  CHECK(b.endpoint->equilibrium() == Eigen::Vector2d(1.2, 0.4));  // a fixed equilibrium moves
+  CHECK_THROWS_WITH(select_target(b, spec, 2),
+                    "task.active = 2 is not an index of task.targets (2 targets)");
+  // Not for a joint-space controller, nor for a single-target task.
+  RunSpec ct = spec;
+  ct.controller.settings = ComputedTorqueSettings{};
+  BuiltRun tracking = build_run(ct);
+  CHECK(tracking.endpoint == nullptr);
+  CHECK_THROWS_WITH(select_target(tracking, ct, 0),
+                    Catch::Contains("needs an endpoint controller"));
+  RunSpec single = reach_spec();
+  single.controller.settings = VirtualSpringDamperSettings{};
+  BuiltRun one = build_run(single);
+  CHECK_THROWS_WITH(select_target(one, single, 0), Catch::Contains("multi_target_reaching"));
+  // An endpoint controller needs a target.
+  RunSpec curve = reach_spec();
+  curve.task.settings =
+      PeriodicCurveTask{.curve = CurveParams{.center = {0.8, 0.8}, .radius = 0.3, .period = 0.2}};
+  curve.controller.settings = AdaptiveShapingSettings{};
+  CHECK_THROWS_WITH(build_run(curve), Catch::Contains("needs a task with a target"));
+}

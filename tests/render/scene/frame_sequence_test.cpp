@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/control/reference_shaping.hpp"
 #include "engine/model/kinematics.hpp"
+#include "engine/sim/simulate.hpp"
 #include "engine/sim/state_log.hpp"
 #include "render/scene/palette.hpp"
 #include "render/scene/path_plot.hpp"
@@ -108,4 +110,67 @@ TEST_CASE("bad render input is rejected with a message", "[scene]") {
   wrong.arm = three;
   CHECK_THROWS_WITH(FrameSequence(wrong, SceneOptions{}, kMetrics),
                     "the log's q has 2 columns but the arm has 3 joints");
+}
+
+namespace {
+
+/// The disks of `scene` in the spring equilibrium's colour.
+std::vector<Disk> equilibrium_disks(const Scene& scene) {
+  std::vector<Disk> out;
+  for (const Item& item : scene.items)
+    if (const auto* d = std::get_if<Disk>(&item); d && d->color == palette::equilibrium)
+      out.push_back(*d);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("frames of an endpoint-controlled run mark the moving spring equilibrium", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const Eigen::Vector2d target(0.55, 1.21);
+  OnlineShaping shaper(arm, target, OnlineShapingSettings{},
+                       ReachingTiming{.dt = kDt, .steps = 250});
+  ControlledOptions o;
+  o.duration = 0.5;
+  o.dt = kDt;
+  const ControlledRun run =
+      simulate_controlled(arm, RobotState{q2(0.6, 1.0), Eigen::VectorXd::Zero(2)}, shaper, o);
+  RenderInput in = input_for(run.log);
+  in.targets = {TargetMark{.pos = target, .tolerance = 0.02}};
+  FrameSequence seq(in, SceneOptions{}, kMetrics);
+  const int eq = run.log.index("equilibrium");
+  // Frame j at a log frame's time: the marker is at that frame's equilibrium, and it moves.
+  std::vector<Eigen::Vector2d> seen;
+  for (std::size_t j : {std::size_t{0}, seq.times().size() / 2, seq.times().size() - 1}) {
+    Scene scene;
+    seq.build(j, scene);
+    const std::vector<Disk> disks = equilibrium_disks(scene);
+    REQUIRE(disks.size() == 1);
+    // The log's equilibrium, linearly interpolated at the frame's time.
+    const double t = seq.times()[j];
+    const std::vector<double>& lt = run.log.time();
+    const std::size_t k = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(lt.begin(), lt.end(), t) - lt.begin()) - 1,
+        lt.size() - 2);
+    const double a = (t - lt[k]) / (lt[k + 1] - lt[k]);
+    const Eigen::Vector2d expected = (1 - a) * run.log.at(eq, k) + a * run.log.at(eq, k + 1);
+    CHECK_THAT(disks[0].center.x, WithinAbs(expected.x(), 1e-9));
+    CHECK_THAT(disks[0].center.y, WithinAbs(expected.y(), 1e-9));
+    CHECK((expected - target).norm() > 1e-6);  // distinct from the target's own marks
+    seen.push_back(expected);
+  }
+  CHECK((seen.front() - seen.back()).norm() > 0.01);
+}
+
+TEST_CASE("frames of a run without an equilibrium channel have no equilibrium marker", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = make_log(arm, 0.2, [](double t) { return q2(t, 0.5); });
+  RenderInput in = input_for(log);
+  in.targets = {TargetMark{.pos = Eigen::Vector2d(0.55, 1.21), .tolerance = 0.02}};
+  FrameSequence seq(in, SceneOptions{}, kMetrics);
+  for (std::size_t j = 0; j < seq.times().size(); ++j) {
+    Scene scene;
+    seq.build(j, scene);
+    CHECK(equilibrium_disks(scene).empty());
+  }
 }
