@@ -443,7 +443,8 @@ IkMetrics ik_metrics(const std::optional<IkReferenceHealth>& ik, Reasons& why) {
   if (ik)
     return {.samples = ik->samples,
             .not_converged = ik->not_converged,
-            .max_residual = ik->max_residual};
+            .max_residual = ik->max_residual,
+            .retried = ik->retried};
   add_reason(why, "ik.samples", "the joint reference was not converted by IK");
   add_reason(why, "ik.max_residual", "the joint reference was not converted by IK");
   return {};

@@ -132,6 +132,7 @@ struct IkMetrics {
   std::optional<int> samples{};  ///< nullopt when the reference was not converted by IK
   int not_converged{0};
   std::optional<double> max_residual{};  ///< m
+  int retried{0};  ///< samples whose IK retried from an alternative seed after a joint limit
 };
 
 /// MPC solver statistics over the frames with a solve (mpc_status finite and non-zero).

@@ -180,6 +180,7 @@ json ik_block(const Metrics& m) {
       .put("samples", integer(m.ik.samples))
       .metric("not_converged")
       .metric("max_residual")
+      .metric("retried")
       .finish();
 }
 

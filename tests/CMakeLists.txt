@@ -38,6 +38,13 @@ function(skelarm_test_suite name)
 endfunction()
 
 skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim support LIBS skelarm::engine)
+# Orocos KDL (liborocos-kdl-dev), when present, for the IK comparison in ik_kdl_test.cpp.
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND AND TARGET skelarm_engine_tests)
+  target_include_directories(skelarm_engine_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(skelarm_engine_tests PRIVATE ${orocos_kdl_LIBRARIES})
+  target_compile_definitions(skelarm_engine_tests PRIVATE SKELARM_HAVE_KDL)
+endif()
 if(NOT SKELARM_ENGINE_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   skelarm_test_suite(io FOLDERS engine/io LIBS skelarm::io nlohmann_json::nlohmann_json)

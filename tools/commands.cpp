@@ -105,6 +105,8 @@ Json ik_json(const Eigen::Vector2d& target, const Eigen::VectorXd& q0, const IkO
   j["status"] = to_string(result.status);
   j["joint_limits_hit"] = result.joint_limits_hit;
   j["success"] = result.success;
+  j["attempts"] = result.attempts;
+  j["seed"] = to_string(result.seed);
   return j;
 }
 

@@ -21,7 +21,8 @@ Json inspect_json(const ArmModel& arm, const Eigen::VectorXd& q, const Eigen::Ve
                   const Eigen::VectorXd& ddq, const Eigen::VectorXd& tau,
                   const Eigen::Vector2d& gravity);
 
-/// The inputs (target, q0, method) and the IkResult fields of one solve.
+/// The inputs (target, q0, method) and the IkResult fields of one solve (attempts and the seed
+/// of the returned attempt last).
 Json ik_json(const Eigen::Vector2d& target, const Eigen::VectorXd& q0, const IkOptions& options,
              const IkResult& result);
 

@@ -61,6 +61,7 @@ struct InspectArgs {
 
 struct IkArgs {
   std::string robot, target, q0, method, max_iterations, tolerance, damping;
+  bool no_retry{false};
 };
 
 int run_inspect(const ArmModel& arm, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
@@ -111,6 +112,7 @@ int ik_command(const IkArgs& a, const CLI::App& sub) {
   if (sub.count("--tolerance") != 0)
     options.position_tolerance = p.number_at_least("--tolerance", a.tolerance, 0.0);
   if (sub.count("--damping") != 0) options.damping = p.number_at_least("--damping", a.damping, 0.0);
+  options.retry_at_limits = !a.no_retry;
 
   IkResult result;
   try {
@@ -179,6 +181,10 @@ CLI::App* add_ik(CLI::App& app, IkArgs& ka) {
       ->type_name("M");
   ik->add_option("--damping", ka.damping, "damping added to the normal matrix (default 1e-3)")
       ->type_name("D");
+  ik->add_flag(
+      "--no-retry", ka.no_retry,
+      "one attempt only, as the reference implementation (default: when the solve "
+      "fails at a joint limit, retry from the wrapped, mirrored-elbow and mid-range seeds)");
   ik->footer(
       "Example:\n"
       "  skelarm ik reach.toml --target=0.55,1.21 --q0=0.6,1.0 --method=lm_sugihara\n"

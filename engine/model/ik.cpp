@@ -5,6 +5,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -95,6 +96,20 @@ const char* to_string(IkStatus status) {
   return "unknown";
 }
 
+const char* to_string(IkSeed seed) {
+  switch (seed) {
+    case IkSeed::start:
+      return "start";
+    case IkSeed::wrapped:
+      return "wrapped";
+    case IkSeed::mirrored_elbow:
+      return "mirrored_elbow";
+    case IkSeed::mid_range:
+      return "mid_range";
+  }
+  return "unknown";
+}
+
 IkMethod parse_ik_method(std::string_view name) {
   for (const MethodName& m : kMethods)
     if (name == m.name) return m.method;
@@ -116,7 +131,8 @@ std::string to_string(const IkResult& result) {
      << "], residual_norm=" << result.residual_norm << ", iterations=" << result.iterations
      << ", status=" << to_string(result.status)
      << ", joint_limits_hit=" << (result.joint_limits_hit ? "true" : "false")
-     << ", success=" << (result.success ? "true" : "false") << "}";
+     << ", success=" << (result.success ? "true" : "false") << ", attempts=" << result.attempts
+     << ", seed=" << to_string(result.seed) << "}";
   return os.str();
 }
 
@@ -144,8 +160,12 @@ IkSolver::IkSolver(const ArmModel& model)
       jacobian_(Eigen::Matrix2Xd::Zero(2, model_.dof())),
       normal_(Eigen::MatrixXd::Zero(model_.dof(), model_.dof())),
       step_(Eigen::VectorXd::Zero(model_.dof())),
-      q_next_(Eigen::VectorXd::Zero(model_.dof())) {
+      q_next_(Eigen::VectorXd::Zero(model_.dof())),
+      start_(Eigen::VectorXd::Zero(model_.dof())),
+      stopped_(Eigen::VectorXd::Zero(model_.dof())),
+      seed_(Eigen::VectorXd::Zero(model_.dof())) {
   result_.q = Eigen::VectorXd::Zero(model_.dof());
+  best_.q = Eigen::VectorXd::Zero(model_.dof());
 }
 
 namespace {
@@ -220,13 +240,10 @@ double IkSolver::take_clipped_step(const IkOptions& options) {
   return moved;
 }
 
-const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
-                                const IkOptions& options) {
-  check_solve_inputs(model_.dof(), target, q0, options);
+void IkSolver::run_attempt(const Eigen::Vector2d& target, const IkOptions& options) {
   IkResult& r = result_;
   Eigen::VectorXd& q = r.q;
-  // q0 may alias r.q: the clip is coefficient-wise, so reading and writing in place is safe.
-  q = q0.cwiseMax(model_.q_min()).cwiseMin(model_.q_max());
+  q = seed_;
   r.iterations = 0;
   r.status = IkStatus::max_iterations;
   r.joint_limits_hit = false;
@@ -254,7 +271,86 @@ const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
   r.residual = target - r.position;
   r.residual_norm = r.residual.norm();
   r.success = r.residual_norm <= options.position_tolerance;
-  return r;
+}
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// The angle a ± k·2π nearest to the middle of [lo, hi], if one lies inside; else a unchanged.
+double wrap_into_range(double a, double lo, double hi) {
+  const double shifted = a - kTwoPi * std::round((a - 0.5 * (lo + hi)) / kTwoPi);
+  return shifted >= lo && shifted <= hi ? shifted : a;
+}
+
+}  // namespace
+
+bool IkSolver::make_seed(IkSeed seed, const Eigen::Vector2d& target) {
+  const Eigen::VectorXd& lo = model_.q_min();
+  const Eigen::VectorXd& hi = model_.q_max();
+  const int n = model_.dof();
+  switch (seed) {
+    case IkSeed::start:
+      seed_ = start_;
+      return true;
+    case IkSeed::wrapped: {
+      // A joint pinned at q_max continues from q_max − 2π (and q_min from q_min + 2π).
+      bool moved = false;
+      seed_ = stopped_;
+      for (int i = 0; i < n; ++i) {
+        const double q = seed_[i];
+        const double wrapped = q == hi[i] ? q - kTwoPi : q == lo[i] ? q + kTwoPi : q;
+        if (wrapped != q && wrapped >= lo[i] && wrapped <= hi[i]) {
+          seed_[i] = wrapped;
+          moved = true;
+        }
+      }
+      return moved;
+    }
+    case IkSeed::mirrored_elbow: {
+      // Reflection about the line from joint 1 at angle θ: absolute angles φ → 2θ − φ, so
+      // q₁ → 2θ − q₁ and every relative angle changes sign; then wrapped and clipped to range.
+      // The stopped pose's endpoint lies near the target, so its mirror image does too.
+      const double theta = std::atan2(target.y(), target.x() - model_.base_length());
+      seed_[0] = 2.0 * theta - stopped_[0];
+      for (int i = 1; i < n; ++i)
+        seed_[i] = -stopped_[i];
+      for (int i = 0; i < n; ++i)
+        seed_[i] = std::min(std::max(wrap_into_range(seed_[i], lo[i], hi[i]), lo[i]), hi[i]);
+      return true;
+    }
+    case IkSeed::mid_range:
+      seed_ = 0.5 * (lo + hi);
+      return true;
+  }
+  return false;
+}
+
+const IkResult& IkSolver::solve(const Eigen::Vector2d& target, const VecRef& q0,
+                                const IkOptions& options) {
+  check_solve_inputs(model_.dof(), target, q0, options);
+  // q0 may alias result_.q: copy (clipped) before the first attempt overwrites it.
+  start_ = q0.cwiseMax(model_.q_min()).cwiseMin(model_.q_max());
+  make_seed(IkSeed::start, target);
+  run_attempt(target, options);
+  result_.attempts = 1;
+  result_.seed = IkSeed::start;
+  if (!options.retry_at_limits || result_.success || !result_.joint_limits_hit) return result_;
+
+  stopped_ = result_.q;
+  best_ = result_;
+  int attempts = 1;
+  for (IkSeed seed : {IkSeed::wrapped, IkSeed::mirrored_elbow, IkSeed::mid_range}) {
+    if (!make_seed(seed, target)) continue;
+    run_attempt(target, options);
+    ++attempts;
+    result_.seed = seed;
+    if (result_.success) break;
+    if (result_.residual_norm < best_.residual_norm) best_ = result_;
+  }
+  if (!result_.success) result_ = best_;
+  result_.attempts = attempts;
+  return result_;
 }
 
 IkResult solve_ik(const ArmModel& model, const Eigen::Vector2d& target, const VecRef& q0,

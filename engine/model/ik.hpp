@@ -28,14 +28,26 @@ enum class IkStatus {
   singular,        ///< the step's linear system had an exactly zero pivot
 };
 
+/// Where an IK attempt started. The first attempt starts from the caller's seed; the others are
+/// tried, in this order, only when it fails after a step was clipped at a joint limit.
+enum class IkSeed {
+  start,           ///< the caller's q0 (clipped to the limits)
+  wrapped,         ///< where the first attempt stopped, each pinned joint moved by 2π into range
+  mirrored_elbow,  ///< where the first attempt stopped, mirrored about the line joint 1–target
+  mid_range,       ///< (q_min + q_max) / 2
+};
+
 /// Name of a method as written in scenario files and on the command line ("lm_sugihara", …).
 const char* to_string(IkMethod method);
 /// Name of a status ("converged", "stalled", "max_iterations", "singular").
 const char* to_string(IkStatus status);
+/// Name of a seed ("start", "wrapped", "mirrored_elbow", "mid_range").
+const char* to_string(IkSeed seed);
 /// Inverse of to_string(IkMethod); throws std::invalid_argument listing the valid names.
 IkMethod parse_ik_method(std::string_view name);
 
-/// Parameters of one IK solve; the defaults are those of the reference implementation.
+/// Parameters of one IK solve; the defaults are those of the reference implementation, apart from
+/// retry_at_limits (it makes one attempt only).
 struct IkOptions {
   IkMethod method{IkMethod::lm_sugihara};  ///< step rule
   int max_iterations{100};                 ///< >= 1
@@ -43,6 +55,9 @@ struct IkOptions {
   double step_tolerance{1e-9};             ///< rad, >= 0: stalled when |Δq applied| <= this
   double damping{1e-3};                    ///< >= 0, added to the normal matrix diagonal
   double step_scale{1.0};                  ///< > 0, multiplies every step
+  /// When the first attempt fails after a step was clipped at a joint limit, retry from the
+  /// IkSeed alternatives (false: the reference implementation's single attempt).
+  bool retry_at_limits{true};
 
   bool operator==(const IkOptions&) const = default;
 };
@@ -57,6 +72,8 @@ struct IkResult {
   IkStatus status{IkStatus::max_iterations};          ///< why the iteration stopped
   bool joint_limits_hit{false};                       ///< some step was clipped at a joint limit
   bool success{false};                                ///< residual_norm <= position_tolerance
+  int attempts{1};                                    ///< attempts made (1 unless retried)
+  IkSeed seed{IkSeed::start};                         ///< where the returned attempt started
 };
 
 /// Full-precision description, for test failure messages.
@@ -67,10 +84,14 @@ void validate(const IkOptions& options);
 
 /// IK with a workspace sized once from the arm: solve() allocates nothing.
 ///
-/// Iteration (the reference implementation's rule): q = clip(q0); repeat up to max_iterations:
-/// e = target − p(q); stop if |e| <= position_tolerance; Δq by the method (a linear system with
-/// an exactly zero pivot in LU with partial pivoting stops with `singular`); q' = clip(q +
-/// step_scale·Δq); stop as `stalled` (taking q') if |q' − q| <= step_tolerance; q = q'.
+/// One attempt (the reference implementation's rule): q = clip(seed); repeat up to
+/// max_iterations: e = target − p(q); stop if |e| <= position_tolerance; Δq by the method (a
+/// linear system with an exactly zero pivot in LU with partial pivoting stops with `singular`);
+/// q' = clip(q + step_scale·Δq); stop as `stalled` (taking q') if |q' − q| <= step_tolerance;
+/// q = q'. The first attempt starts from q0. When it fails with joint_limits_hit and
+/// retry_at_limits is set, the IkSeed alternatives are tried in order (a wrapped seed only when
+/// some pinned joint fits in range after ±2π) until one succeeds; if none does, the attempt with
+/// the smallest residual (the earliest of equals) is returned. Either way `attempts` counts them.
 class IkSolver {
  public:
   /// Keeps a copy of the model.
@@ -89,6 +110,11 @@ class IkSolver {
   const ArmModel& model() const { return model_; }
 
  private:
+  // One attempt from seed_ into result_ (attempts and seed left to the caller).
+  void run_attempt(const Eigen::Vector2d& target, const IkOptions& options);
+  // seed_ = the alternative `seed` for `target` (from start_ and stopped_); false when the
+  // seed does not exist (no pinned joint can be wrapped).
+  bool make_seed(IkSeed seed, const Eigen::Vector2d& target);
   // Δq for the error e into step_, from the Jacobian in jacobian_; false when the method's
   // linear system has an exactly zero pivot.
   bool compute_step(const Eigen::Vector2d& e, const IkOptions& options);
@@ -101,7 +127,11 @@ class IkSolver {
   Eigen::MatrixXd normal_;     // n×n: JᵀJ + λI (lm, lm_sugihara)
   Eigen::VectorXd step_;       // n: Δq, also the right-hand side Jᵀe
   Eigen::VectorXd q_next_;     // n
+  Eigen::VectorXd start_;      // n: clip(q0)
+  Eigen::VectorXd stopped_;    // n: where the first attempt stopped
+  Eigen::VectorXd seed_;       // n: the current attempt's seed
   IkResult result_;
+  IkResult best_;  // the best failed attempt while retrying
 };
 
 /// One IK solve without keeping a workspace (allocates; prefer IkSolver in loops).

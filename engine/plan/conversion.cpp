@@ -73,6 +73,7 @@ IkJointReference ik_joint_reference(const ArmModel& model, const TaskReference& 
     q.row(k) = r.q.transpose();
     ++health.samples;
     if (r.status != IkStatus::converged) ++health.not_converged;
+    if (r.attempts > 1) ++health.retried;
     health.max_residual = std::max(health.max_residual, r.residual_norm);
   }
   return IkJointReference{

@@ -23,6 +23,7 @@ struct IkReferenceHealth {
   int samples{0};          ///< IK solves (one per sample time)
   int not_converged{0};    ///< solves whose status was not IkStatus::converged
   double max_residual{0};  ///< largest |p_r(t_k) − p(q_r(t_k))| (m)
+  int retried{0};          ///< solves that needed more than one attempt (IkResult::attempts > 1)
 
   bool operator==(const IkReferenceHealth&) const = default;
 };

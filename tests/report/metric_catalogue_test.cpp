@@ -114,7 +114,7 @@ TEST_CASE("metric catalogue: unique dotted paths, units, descriptions, lookups",
     if (m.kind != report::MetricKind::number) CHECK(m.unit.empty());
     REQUIRE(report::find_metric(m.path) == &m);
   }
-  CHECK(paths.size() == 26);
+  CHECK(paths.size() == 27);
   CHECK(report::find_metric("torque") == nullptr);
   CHECK(report::catalogued_metric("torque.rms").unit == "N·m");
   CHECK_THROWS_WITH(report::catalogued_metric("torque"),
@@ -129,7 +129,9 @@ TEST_CASE("the catalogue: unique paths, the boolean ones, lookup", "[catalogue]"
     CHECK((m.kind == report::MetricKind::boolean) ==
           (m.path == "endpoint.reached" || m.path == "run.diverged"));
   }
-  CHECK(names.size() == 26);
+  CHECK(names.size() == 27);
+  REQUIRE(report::find_metric("ik.retried") != nullptr);
+  CHECK(report::find_metric("ik.retried")->kind == report::MetricKind::count);
   REQUIRE(report::find_metric("torque.rms") != nullptr);
   CHECK(report::find_metric("torque.rms")->path == "torque.rms");
   CHECK(report::find_metric("torque") == nullptr);

@@ -1,8 +1,9 @@
 // Tests of `skelarm ik` by running the built binary: output fields, conformance with the
-// reference ik.json, the default seed, options, and bad input.
+// reference ik.json, the default seed, options, the retry after a joint limit, and bad input.
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,13 @@ TEST_CASE("ik prints the result fields and seeds from the links' q0", "[cli][ik]
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.empty());
   const json out = json::parse(r.out);
-  for (const char* key : {"target", "q0", "method", "q", "position", "residual", "residual_norm",
-                          "iterations", "status", "joint_limits_hit", "success"})
+  for (const char* key :
+       {"target", "q0", "method", "q", "position", "residual", "residual_norm", "iterations",
+        "status", "joint_limits_hit", "success", "attempts", "seed"})
     CHECK(out.contains(key));
-  CHECK(out.size() == 11);
+  CHECK(out.size() == 13);
+  CHECK(out["attempts"] == 1);
+  CHECK(out["seed"] == "start");
   CHECK(out["target"] == json::array({0.55, 1.21}));
   CHECK(skelarm::test::to_vector(out["q0"]) == skelarm::io::deg2rad({30.0, 60.0}));
   CHECK(out["method"] == "lm_sugihara");
@@ -132,6 +136,36 @@ TEST_CASE("ik options and exit code 1 for an unsuccessful solve", "[cli][ik]") {
     CHECK(out["success"] == true);
     CHECK(out["residual_norm"].get<double>() <= 0.1);
   }
+}
+
+TEST_CASE("ik retries after a stop at a joint limit; --no-retry makes one attempt", "[cli][ik]") {
+  // From q0 = (−3, −3) rad toward (−1, −1) m the elbow runs into its −180° stop and the first
+  // attempt stalls there; continuing from the other end of its range (+180°) reaches the target.
+  const auto file = skelarm::test::write_scratch_file("ik_retry.toml", kTwoLinkRobot).string();
+  const std::vector<std::string> args{"ik", file, "--target=-1,-1", "--q0=-3,-3"};
+  const auto retried = run_skelarm(args);
+  INFO("stderr: " << retried.err);
+  REQUIRE(retried.exit_code == 0);
+  const json out = json::parse(retried.out);
+  CHECK(out["success"] == true);
+  CHECK(out["status"] == "converged");
+  CHECK(out["attempts"] == 2);
+  CHECK(out["seed"] == "wrapped");
+  CHECK(out["residual_norm"].get<double>() <= 1e-6);
+
+  std::vector<std::string> single = args;
+  single.push_back("--no-retry");
+  const auto once = run_skelarm(single);
+  INFO("stderr: " << once.err);
+  REQUIRE(once.exit_code == 1);
+  const json first = json::parse(once.out);
+  CHECK(first["success"] == false);
+  CHECK(first["status"] == "stalled");
+  CHECK(first["joint_limits_hit"] == true);
+  CHECK(first["attempts"] == 1);
+  CHECK(first["seed"] == "start");
+  CHECK_THAT(skelarm::test::to_vector(first["q"])[1],
+             Catch::Matchers::WithinAbs(-std::numbers::pi, 1e-12));  // the -180° stop
 }
 
 TEST_CASE("ik bad input: exit code 2 and one line on stderr", "[cli][ik]") {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/model/kinematics.hpp"
+#include "ik_stop_cases.hpp"
 #include "support/reference_fixture.hpp"
 
 namespace skelarm {
@@ -117,7 +118,9 @@ TEST_CASE("IK reproduces the reference implementation's results", "[ik][conforma
       for (const auto& [key, expected] : problem.at("results").items()) {
         INFO(robot.at("name").get<std::string>()
              << ": " << problem.at("note").get<std::string>() << ", " << key);
-        const IkOptions options = options_from_key(key);
+        // The reference makes one attempt: compare that one (the retry comes after it).
+        IkOptions options = options_from_key(key);
+        options.retry_at_limits = false;
         const IkResult& r = solver.solve(target, q0, options);
         INFO(to_string(r));
         check_invariants(model, target, r, options);
@@ -275,6 +278,7 @@ TEST_CASE("IK method names round-trip and unknown names are rejected", "[ik]") {
   REQUIRE_THROWS_AS(parse_ik_method("LM"), std::invalid_argument);
   REQUIRE(std::string(to_string(IkStatus::max_iterations)) == "max_iterations");
   REQUIRE(std::string(to_string(IkStatus::singular)) == "singular");
+  REQUIRE(std::string(to_string(IkSeed::mirrored_elbow)) == "mirrored_elbow");
 }
 
 TEST_CASE("IK rejects bad input with a message naming it", "[ik][validation]") {
@@ -318,6 +322,99 @@ TEST_CASE("IK rejects bad input with a message naming it", "[ik][validation]") {
   REQUIRE_THROWS_WITH(
       solve_ik(three, target, Eigen::Vector3d(0.1, 0.2, 0.3), o),
       Equals("IK method nr needs a square Jacobian (2 joints) but the arm has 3 joints"));
+}
+
+TEST_CASE("IK retries from the alternative seeds when it fails at a joint limit", "[ik][retry]") {
+  const std::vector<test::IkStopCase> cases = test::ik_stop_cases();
+  int first_successes = 0, successes = 0, retried = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const test::IkStopCase& k = cases[c];
+    INFO("case " << c << ": " << to_string(k.arm) << ", q_start = " << k.q_start.transpose()
+                 << ", target = " << k.target.transpose());
+    IkSolver solver(k.arm);
+    IkOptions single;
+    single.retry_at_limits = false;
+    const IkResult first = solver.solve(k.target, k.q_start, single);
+    const IkResult& r = solver.solve(k.target, k.q_start, IkOptions{});
+    INFO("first attempt " << to_string(first) << "; with retries " << to_string(r));
+    check_invariants(k.arm, k.target, r, IkOptions{});
+    first_successes += first.success ? 1 : 0;
+    successes += r.success ? 1 : 0;
+    if (first.success || !first.joint_limits_hit) {
+      // No retry: the result is the first attempt's, bit for bit.
+      REQUIRE(r.attempts == 1);
+      REQUIRE(r.seed == IkSeed::start);
+      REQUIRE(r.q == first.q);
+      REQUIRE(r.iterations == first.iterations);
+      REQUIRE(r.status == first.status);
+    } else {
+      ++retried;
+      REQUIRE(r.attempts >= 2);
+      REQUIRE(r.attempts <= 4);
+      REQUIRE(r.seed != IkSeed::start);
+    }
+  }
+  INFO(first_successes << " of " << cases.size() << " at the first attempt, " << successes
+                       << " with retries");
+  // The cases exercise the retry (the first attempt alone gives up at a stop on some) …
+  CHECK(first_successes < static_cast<int>(cases.size()));
+  CHECK(retried == static_cast<int>(cases.size()) - first_successes);
+  // … and with it every target is reached.
+  REQUIRE(successes == static_cast<int>(cases.size()));
+}
+
+TEST_CASE("IK retry seeds: wrapped pinned joint, mirrored elbow, mid-range", "[ik][retry]") {
+  // The first attempt stops with a joint pinned at a limit; the seed that then succeeds depends
+  // on what the stop allows: a ±180° joint wraps to the other end of its range, a narrower one
+  // does not (the wrapped seed is skipped and not counted).
+  const ArmModel full(0.0, {Link{.length = 1.0}, Link{.length = 0.8}});
+  const ArmModel narrow(0.0, {Link{.length = 1.0, .q_min = -2.5, .q_max = 2.5},
+                              Link{.length = 0.8, .q_min = -2.5, .q_max = 2.5}});
+  struct Case {
+    const ArmModel* arm;
+    Eigen::Vector2d q0, target;
+    IkSeed seed;
+    int attempts;
+  };
+  const Case cases[] = {
+      {&full, {-3.0, -3.0}, {-1.0, -1.0}, IkSeed::wrapped, 2},
+      {&full, {-3.0, -3.0}, {-1.0, -0.5}, IkSeed::mirrored_elbow, 3},
+      {&narrow, {-3.0, 0.5}, {-1.0, 0.5}, IkSeed::mid_range, 3},
+  };
+  for (const Case& c : cases) {
+    INFO("q0 = " << c.q0.transpose() << ", target = " << c.target.transpose());
+    IkSolver solver(*c.arm);
+    IkOptions single;
+    single.retry_at_limits = false;
+    const IkResult first = solver.solve(c.target, c.q0, single);
+    INFO("first attempt " << to_string(first));
+    REQUIRE_FALSE(first.success);
+    REQUIRE(first.joint_limits_hit);
+    REQUIRE(first.attempts == 1);
+    const IkResult& r = solver.solve(c.target, c.q0);
+    INFO("with retries " << to_string(r));
+    check_invariants(*c.arm, c.target, r, IkOptions{});
+    REQUIRE(r.success);
+    REQUIRE(r.seed == c.seed);
+    REQUIRE(r.attempts == c.attempts);
+  }
+}
+
+TEST_CASE("IK retry returns the best failed attempt for an unreachable target", "[ik][retry]") {
+  // Out of reach: every attempt fails; the result is the smallest residual and counts them.
+  std::mt19937_64 rng(5);
+  const ArmModel arm = test::random_arm(3, rng, /*with_limits=*/true);
+  const Eigen::Vector2d target(3.0 * arm.reach(), 0.5);
+  IkSolver solver(arm);
+  IkOptions single;
+  single.retry_at_limits = false;
+  const IkResult first = solver.solve(target, Eigen::Vector3d(0.2, -0.3, 0.1), single);
+  const IkResult& r = solver.solve(target, Eigen::Vector3d(0.2, -0.3, 0.1));
+  INFO(to_string(first) << " / " << to_string(r));
+  check_invariants(arm, target, r, IkOptions{});
+  REQUIRE_FALSE(r.success);
+  REQUIRE(r.residual_norm <= first.residual_norm);
+  if (first.joint_limits_hit) REQUIRE(r.attempts >= 2);
 }
 
 }  // namespace skelarm
