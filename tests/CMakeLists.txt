@@ -62,6 +62,7 @@ if(SKELARM_BUILD_NOMALLOC)
   # The no-allocation test needs EIGEN_RUNTIME_NO_MALLOC in every translation unit it touches,
   # so it builds the engine sources again into its own executable.
   add_executable(skelarm_nomalloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_test.cpp
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_control_test.cpp
                                         ${SKELARM_ENGINE_SOURCES})
   get_target_property(SKELARM_ENGINE_INCLUDE_ROOT skelarm_engine INCLUDE_DIRECTORIES)
   target_include_directories(skelarm_nomalloc_tests PRIVATE ${SKELARM_ENGINE_INCLUDE_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -69,6 +70,12 @@ if(SKELARM_BUILD_NOMALLOC)
   # Eigen checks the no-malloc flag with eigen_assert: keep asserts live in every build type.
   target_compile_options(skelarm_nomalloc_tests PRIVATE -UNDEBUG)
   target_link_libraries(skelarm_nomalloc_tests PRIVATE skelarm_test_main Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
+  # Route nlopt_optimize through the test's counting wrapper (GNU-style linkers), so that the MPC
+  # test can tell NLopt's own allocations from the control step's.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+    target_link_options(skelarm_nomalloc_tests PRIVATE -Wl,--wrap=nlopt_optimize)
+    target_compile_definitions(skelarm_nomalloc_tests PRIVATE SKELARM_WRAP_NLOPT)
+  endif()
   skelarm_target_defaults(skelarm_nomalloc_tests)
   catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: "
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -30,7 +30,9 @@ class Controller {
   virtual void record(StateLog& /*log*/, int /*first_index*/) const {}
 };
 
-/// Adapter for simulate_robot. The controller must outlive the returned function.
-TorqueFunction as_torque_function(Controller& controller, int dof);
+/// Adapter for simulate_robot: τ into the caller's vector by controller.control(); allocates
+/// nothing per call. Throws std::invalid_argument for a negative dof (the size τ must have);
+/// the controller must outlive the returned function.
+TorqueIntoFunction as_torque_function(Controller& controller, int dof);
 
 }  // namespace skelarm

@@ -1,5 +1,6 @@
 #include "engine/plan/fk_reference.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -15,24 +16,47 @@ ForwardKinematicsTaskReference::ForwardKinematicsTaskReference(
   check_size("ForwardKinematicsTaskReference: the joint reference", joints_->dof(), arm_.dof());
 }
 
+namespace {
+
+// One thread's buffers for ForwardKinematicsTaskReference::sample, sized for `dof` joints.
+struct FkSampleScratch {
+  int dof{-1};
+  Eigen::VectorXd q, dq, ddq;
+  Eigen::Matrix2Xd jacobian, jacobian_dot;
+  std::optional<Kinematics> kin;
+
+  // Resizes (allocating) only when the arm has another number of joints than the last one;
+  // forward_kinematics fills every field from the model, so arms of one size share it.
+  void size_for(const ArmModel& arm) {
+    if (dof == arm.dof()) return;
+    dof = arm.dof();
+    q.resize(dof);
+    dq.resize(dof);
+    ddq.resize(dof);
+    jacobian.resize(2, dof);
+    jacobian_dot.resize(2, dof);
+    kin.emplace(arm);
+  }
+};
+
+}  // namespace
+
 TaskSample ForwardKinematicsTaskReference::sample(double t) const {
-  // Local workspaces instead of mutable members, so concurrent calls never share state; the price
-  // is a handful of small heap allocations per call, acceptable for a reference sampled once per
-  // control step.
-  const int n = arm_.dof();
-  Eigen::VectorXd q(n), dq(n), ddq(n);
-  joints_->sample(t, q, dq, ddq);
-  Kinematics kin(arm_);
-  forward_kinematics(arm_, kin, q, dq);
-  Eigen::Matrix2Xd jacobian(2, n), jacobian_dot(2, n);
-  endpoint_jacobian(kin, jacobian);
-  endpoint_jacobian_dot(kin, jacobian_dot);
+  // Per-thread scratch instead of mutable members, so concurrent calls never share state and
+  // the control loop (N + 1 samples per MPC step) allocates nothing.
+  thread_local FkSampleScratch scratch;
+  scratch.size_for(arm_);
+  joints_->sample(t, scratch.q, scratch.dq, scratch.ddq);
+  Kinematics& kin = *scratch.kin;
+  forward_kinematics(arm_, kin, scratch.q, scratch.dq);
+  endpoint_jacobian(kin, scratch.jacobian);
+  endpoint_jacobian_dot(kin, scratch.jacobian_dot);
 
   TaskSample s;
   s.p = kin.endpoint();
-  s.dp.noalias() = jacobian * dq;
-  s.ddp.noalias() = jacobian * ddq;
-  s.ddp.noalias() += jacobian_dot * dq;
+  s.dp.noalias() = scratch.jacobian * scratch.dq;
+  s.ddp.noalias() = scratch.jacobian * scratch.ddq;
+  s.ddp.noalias() += scratch.jacobian_dot * scratch.dq;
   return s;
 }
 

@@ -17,8 +17,9 @@ class ForwardKinematicsTaskReference final : public TaskReference {
   /// Throws std::invalid_argument when `joints` is null or its dof() differs from the arm's.
   ForwardKinematicsTaskReference(ArmModel arm, std::shared_ptr<const JointReference> joints);
 
-  /// Thread-safe: every call uses its own local workspaces, so it allocates a few small vectors
-  /// (O(dof) doubles) per call.
+  /// Thread-safe and allocation-free after a thread's first call: the buffers live in scratch
+  /// owned by the calling thread, sized once per thread for the arm's number of joints (again
+  /// only when the thread then samples an arm of another size).
   TaskSample sample(double t) const override;
 
   const ArmModel& arm() const { return arm_; }

@@ -2,6 +2,7 @@
 #include "engine/base/text.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -55,17 +56,15 @@ void check_sample_times(const char* who, const std::vector<double>& times) {
   }
 }
 
-void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::VectorXd> out) {
+namespace {
+
+// interpolate() without its checks, for signals validated at construction (and outputs of the
+// signal's width).
+void interpolate_unchecked(const SampledSignal& samples, double t,
+                           Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::MatrixXd& f = samples.values;
   const std::vector<double>& x = samples.times;
-  if (out.size() != f.cols())
-    throw std::invalid_argument("interpolate: out has " + std::to_string(out.size()) +
-                                " entries but the signal has " + std::to_string(f.cols()) +
-                                " components");
-  if (x.empty() || static_cast<Eigen::Index>(x.size()) != f.rows())
-    throw std::invalid_argument("interpolate: the signal has " + std::to_string(x.size()) +
-                                " times and " + std::to_string(f.rows()) +
-                                " samples; expected the same number, at least one");
+  assert(out.size() == f.cols() && !x.empty() && static_cast<Eigen::Index>(x.size()) == f.rows());
   const Eigen::Index last = f.rows() - 1;
   if (std::isnan(t)) {
     out.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -95,6 +94,22 @@ void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::Vecto
     const double slope = (f(j + 1, c) - f(j, c)) / h;
     out[c] = slope * dt + f(j, c);
   }
+}
+
+}  // namespace
+
+void interpolate(const SampledSignal& samples, double t, Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::MatrixXd& f = samples.values;
+  const std::vector<double>& x = samples.times;
+  if (out.size() != f.cols())
+    throw std::invalid_argument("interpolate: out has " + std::to_string(out.size()) +
+                                " entries but the signal has " + std::to_string(f.cols()) +
+                                " components");
+  if (x.empty() || static_cast<Eigen::Index>(x.size()) != f.rows())
+    throw std::invalid_argument("interpolate: the signal has " + std::to_string(x.size()) +
+                                " times and " + std::to_string(f.rows()) +
+                                " samples; expected the same number, at least one");
+  interpolate_unchecked(samples, t, out);
 }
 
 Eigen::MatrixXd numpy_gradient(const Eigen::MatrixXd& values, const std::vector<double>& times) {
@@ -156,9 +171,10 @@ SampledJointReference SampledJointReference::from_positions(std::vector<double> 
 void SampledJointReference::sample(double t, Eigen::Ref<Eigen::VectorXd> q,
                                    Eigen::Ref<Eigen::VectorXd> dq,
                                    Eigen::Ref<Eigen::VectorXd> ddq) const {
-  interpolate(q_, t, q);
-  interpolate(dq_, t, dq);
-  interpolate(ddq_, t, ddq);
+  // The signals were checked at construction; the outputs have dof() entries by contract.
+  interpolate_unchecked(q_, t, q);
+  interpolate_unchecked(dq_, t, dq);
+  interpolate_unchecked(ddq_, t, ddq);
 }
 
 SampledTaskReference::SampledTaskReference(std::vector<double> times, Eigen::MatrixX2d p,
@@ -178,9 +194,10 @@ SampledTaskReference SampledTaskReference::from_positions(std::vector<double> ti
 
 TaskSample SampledTaskReference::sample(double t) const {
   TaskSample s;
-  interpolate(p_, t, s.p);
-  interpolate(dp_, t, s.dp);
-  interpolate(ddp_, t, s.ddp);
+  // The signals were checked at construction (two columns each, like s.p).
+  interpolate_unchecked(p_, t, s.p);
+  interpolate_unchecked(dp_, t, s.dp);
+  interpolate_unchecked(ddp_, t, s.ddp);
   return s;
 }
 

@@ -36,7 +36,7 @@ bool semi_implicit_euler_step(const ArmModel& model, StepWorkspace& ws, RobotSta
 }
 
 SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial, double duration,
-                                const TorqueFunction& torque, const AdaptiveOptions& options) {
+                                const TorqueIntoFunction& torque, const AdaptiveOptions& options) {
   const int n = model.dof();
   check_size("initial q", initial.q.size(), n);
   check_size("initial dq", initial.dq.size(), n);
@@ -60,12 +60,12 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   Workspace ws(model);
   RobotState s{.q = Eigen::VectorXd(n), .dq = Eigen::VectorXd(n)};
   Eigen::VectorXd ddq(n);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
   auto rhs = [&](const State& x, State& dxdt, double t) {
     const Eigen::Map<const Eigen::VectorXd> xs(x.data(), 2 * n);
     s.q = xs.head(n);
     s.dq = xs.tail(n);
-    const Eigen::VectorXd tau = torque(t, s);
-    check_size("torque callback result", tau.size(), n);
+    torque(t, s, tau);
     forward_dynamics(model, ws, s.q, s.dq, tau, {}, ddq);
     dxdt.resize(static_cast<std::size_t>(2 * n));
     Eigen::Map<Eigen::VectorXd> dx(dxdt.data(), 2 * n);
@@ -94,6 +94,20 @@ SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial
   times.back() = duration;
   odeint::integrate_times(dense, rhs, x, times.begin(), times.end(), options.dt, observe);
   return out;
+}
+
+SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial, double duration,
+                                const TorqueFunction& torque, const AdaptiveOptions& options) {
+  // An empty callback stays empty, so the overload above reports it in its order of checks.
+  if (!torque) return simulate_robot(model, initial, duration, TorqueIntoFunction{}, options);
+  const int n = model.dof();
+  const TorqueIntoFunction into = [&torque, n](double t, const RobotState& state,
+                                               Eigen::Ref<Eigen::VectorXd> tau) {
+    const Eigen::VectorXd value = torque(t, state);
+    check_size("torque callback result", value.size(), n);
+    tau = value;
+  };
+  return simulate_robot(model, initial, duration, into, options);
 }
 
 }  // namespace skelarm

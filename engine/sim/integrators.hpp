@@ -39,6 +39,10 @@ int apply_joint_stops(const ArmModel& model, RobotState& state);
 
 /// Torque callback of simulate_robot: τ = f(t, state).
 using TorqueFunction = std::function<Eigen::VectorXd(double t, const RobotState& state)>;
+/// Torque callback that writes τ = f(t, state) into the caller's vector (size dof), so a call
+/// need not allocate.
+using TorqueIntoFunction =
+    std::function<void(double t, const RobotState& state, Eigen::Ref<Eigen::VectorXd> tau)>;
 
 struct AdaptiveOptions {
   double dt{0.01};    ///< output interval (s)
@@ -56,6 +60,11 @@ struct SimulationResult {
 /// Integrate the unconstrained dynamics from `initial` for `duration` seconds with adaptive
 /// Dormand–Prince 5(4) (dense output), sampling every `options.dt`. Throws std::invalid_argument
 /// for a non-positive duration/dt or wrong state size, std::domain_error on a singular mass matrix.
+SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial, double duration,
+                                const TorqueIntoFunction& torque,
+                                const AdaptiveOptions& options = {});
+/// The same with a callback that returns τ; throws std::invalid_argument (from the integration)
+/// when it returns a vector of the wrong size.
 SimulationResult simulate_robot(const ArmModel& model, const RobotState& initial, double duration,
                                 const TorqueFunction& torque, const AdaptiveOptions& options = {});
 

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "engine/model/arm_model.hpp"
 #include "engine/model/dynamics.hpp"
 #include "engine/model/dynamics_derivatives.hpp"
@@ -85,37 +86,25 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept
 }
 #endif
 
+namespace skelarm::nomalloc {
+
+bool counting_allocator_active() {
+  return SKELARM_COUNTING_MALLOC != 0;
+}
+long allocations_so_far() {
+  return g_allocations.load();
+}
+long forbidden_so_far() {
+  return g_forbidden.load();
+}
+
+}  // namespace skelarm::nomalloc
+
 namespace {
 
-/// Counts the allocations made during its lifetime.
-class AllocationCounter {
- public:
-  AllocationCounter() : start_(g_allocations.load()), forbidden_start_(g_forbidden.load()) {}
-  long allocations() const { return g_allocations.load() - start_; }
-  long forbidden() const { return g_forbidden.load() - forbidden_start_; }
-
- private:
-  long start_, forbidden_start_;
-};
-
-/// Forbids Eigen allocations (Eigen asserts in builds without NDEBUG) and counts all of them.
-class NoMallocScope {
- public:
-  NoMallocScope() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(true); }
-  NoMallocScope(const NoMallocScope&) = delete;
-  NoMallocScope& operator=(const NoMallocScope&) = delete;
-  long allocations() const { return counter_.allocations(); }
-
- private:
-  AllocationCounter counter_;
-};
-
-// Keeps results observable so the optimiser cannot drop the calls under test.
-template <class T>
-void keep(const T& value) {
-  asm volatile("" : : "g"(&value) : "memory");
-}
+using skelarm::nomalloc::AllocationCounter;
+using skelarm::nomalloc::keep;
+using skelarm::nomalloc::NoMallocScope;
 
 skelarm::ArmModel test_arm(int n, bool limits, const Eigen::Vector2d& gravity) {
   std::vector<skelarm::Link> links;

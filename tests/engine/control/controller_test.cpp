@@ -24,11 +24,21 @@ class Probe final : public Controller {
 
 TEST_CASE("as_torque_function calls control with the time and state", "[controller]") {
   Probe probe;
-  const TorqueFunction f = as_torque_function(probe, 3);
+  const TorqueIntoFunction f = as_torque_function(probe, 3);
   const RobotState state{Eigen::Vector3d(0.5, -1.0, 2.0), Eigen::Vector3d::Zero()};
-  const Eigen::VectorXd tau = f(0.25, state);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(3);
+  f(0.25, state, tau);
   CHECK(tau == Eigen::Vector3d(0.75, 0.25, 4.25));
   CHECK(probe.calls == 1);
+  // The caller's vector is written in place.
+  f(1.0, state, tau);
+  CHECK(tau == Eigen::Vector3d(1.5, 1.0, 5.0));
+  CHECK(probe.calls == 2);
+}
+
+TEST_CASE("as_torque_function rejects a negative dof", "[controller]") {
+  Probe probe;
+  CHECK_THROWS_WITH(as_torque_function(probe, -1), "as_torque_function: dof must be >= 0, got -1");
 }
 
 TEST_CASE("the default controller hooks do nothing", "[controller]") {
