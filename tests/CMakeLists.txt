@@ -38,6 +38,13 @@ function(skelarm_test_suite name)
 endfunction()
 
 skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim support LIBS skelarm::engine)
+# Orocos KDL (liborocos-kdl-dev), when present, for the IK comparison in ik_kdl_test.cpp.
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND AND TARGET skelarm_engine_tests)
+  target_include_directories(skelarm_engine_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(skelarm_engine_tests PRIVATE ${orocos_kdl_LIBRARIES})
+  target_compile_definitions(skelarm_engine_tests PRIVATE SKELARM_HAVE_KDL)
+endif()
 if(NOT SKELARM_ENGINE_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   skelarm_test_suite(io FOLDERS engine/io LIBS skelarm::io nlohmann_json::nlohmann_json)
@@ -60,6 +67,7 @@ if(SKELARM_BUILD_NOMALLOC)
   # The no-allocation test needs EIGEN_RUNTIME_NO_MALLOC in every translation unit it touches,
   # so it builds the engine sources again into its own executable.
   add_executable(skelarm_nomalloc_tests ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_test.cpp
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/nomalloc/nomalloc_control_test.cpp
                                         ${SKELARM_ENGINE_SOURCES})
   get_target_property(SKELARM_ENGINE_INCLUDE_ROOT skelarm_engine INCLUDE_DIRECTORIES)
   target_include_directories(skelarm_nomalloc_tests PRIVATE ${SKELARM_ENGINE_INCLUDE_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -67,6 +75,12 @@ if(SKELARM_BUILD_NOMALLOC)
   # Eigen checks the no-malloc flag with eigen_assert: keep asserts live in every build type.
   target_compile_options(skelarm_nomalloc_tests PRIVATE -UNDEBUG)
   target_link_libraries(skelarm_nomalloc_tests PRIVATE skelarm_test_main Eigen3::Eigen NLopt::nlopt Boost::headers Catch2::Catch2)
+  # Route nlopt_optimize through the test's counting wrapper (GNU-style linkers), so that the MPC
+  # test can tell NLopt's own allocations from the control step's.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+    target_link_options(skelarm_nomalloc_tests PRIVATE -Wl,--wrap=nlopt_optimize)
+    target_compile_definitions(skelarm_nomalloc_tests PRIVATE SKELARM_WRAP_NLOPT)
+  endif()
   skelarm_target_defaults(skelarm_nomalloc_tests)
   catch_discover_tests(skelarm_nomalloc_tests TEST_PREFIX "nomalloc: "
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
