@@ -11,6 +11,7 @@
 
 #include "engine/io/input_error.hpp"
 #include "engine/io/npy.hpp"
+#include "engine/io/toml_depth.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -96,6 +97,20 @@ bool is_empty_table(const MetaValue& v) {
   if (!v.is_table()) return false;
   return std::all_of(v.table().begin(), v.table().end(),
                      [](const auto& kv) { return is_empty_table(kv.second); });
+}
+
+/// True when containers nest more than `levels` deep below `v` (a table or array is one level;
+/// the walk stops there, so it recurses at most levels + 1 times).
+bool nested_deeper_than(const MetaValue& v, int levels) {
+  const auto deeper = [&](const MetaValue& child) {
+    if (!child.is_table() && !child.is_array()) return false;
+    return levels == 0 || nested_deeper_than(child, levels - 1);
+  };
+  if (v.is_table())
+    return std::any_of(v.table().begin(), v.table().end(),
+                       [&](const auto& kv) { return deeper(kv.second); });
+  if (v.is_array()) return std::any_of(v.array().begin(), v.array().end(), deeper);
+  return false;
 }
 
 bool is_array_of_tables(const MetaValue& v) {
@@ -201,26 +216,31 @@ constexpr Position kNowhere{std::numeric_limits<std::uint32_t>::max(),
                             std::numeric_limits<std::uint32_t>::max()};
 
 /// Where a node first appears in the text: its own start or, for a table or array defined
-/// implicitly (by [a.b] or a dotted key), the earliest of its contents.
-Position first_position(const toml::node& n) {
+/// implicitly (by [a.b] or a dotted key), the earliest of its contents (looked for at most
+/// `levels` levels down; the tree is no deeper than that once convert() accepted it).
+Position first_position(const toml::node& n, int levels) {
   Position p = kNowhere;
   if (n.source().begin.line > 0) p = {n.source().begin.line, n.source().begin.column};
+  if (levels <= 0) return p;
   if (const toml::table* t = n.as_table()) {
     for (auto&& [k, v] : *t)
-      p = std::min(p, first_position(v));
+      p = std::min(p, first_position(v, levels - 1));
   } else if (const toml::array* a = n.as_array()) {
     for (const toml::node& e : *a)
-      p = std::min(p, first_position(e));
+      p = std::min(p, first_position(e, levels - 1));
   }
   return p;
 }
 
-MetaValue convert(const toml::node& n);
+MetaValue convert(const toml::node& n, const std::string& source_name, int depth);
 
-MetaValue convert_table(const toml::table& t) {
+/// A table at nesting level `depth` (the root is 0).
+MetaValue convert_table(const toml::table& t, const std::string& source_name, int depth) {
   std::vector<std::pair<Position, std::pair<std::string, MetaValue>>> entries;
   for (auto&& [k, v] : t) {
-    entries.push_back({first_position(v), {std::string(k.str()), convert(v)}});
+    MetaValue value = convert(v, source_name, depth + 1);
+    entries.push_back(
+        {first_position(v, kMaxTomlDepth - depth), {std::string(k.str()), std::move(value)}});
   }
   std::stable_sort(entries.begin(), entries.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -238,14 +258,23 @@ std::string printed(const toml::node& n) {
   return os.str();
 }
 
-MetaValue convert(const toml::node& n) {
+/// The value of node `n` at nesting level `depth`. check_toml_depth has bounded the text, and
+/// this bound keeps the recursion short whatever the tree.
+MetaValue convert(const toml::node& n, const std::string& source_name, int depth) {
+  if (depth > kMaxTomlDepth && (n.is_table() || n.is_array())) {
+    const std::string limit = std::to_string(kMaxTomlDepth);
+    throw InputError(source_name, static_cast<int>(n.source().begin.line),
+                     static_cast<int>(n.source().begin.column), "",
+                     "tables and arrays nested more than " + limit +
+                         " levels deep; skelarm reads at most " + limit + " levels");
+  }
   switch (n.type()) {
     case toml::node_type::table:
-      return convert_table(*n.as_table());
+      return convert_table(*n.as_table(), source_name, depth);
     case toml::node_type::array: {
       Array out;
       for (const toml::node& e : *n.as_array())
-        out.push_back(convert(e));
+        out.push_back(convert(e, source_name, depth + 1));
       return out;
     }
     case toml::node_type::string:
@@ -318,12 +347,17 @@ std::string toml_double(double v) {
 
 std::string meta_to_toml(const MetaValue& root) {
   if (!root.is_table()) throw std::invalid_argument("meta_to_toml: the root must be a table");
+  // What meta_from_toml would refuse to read back, and what the writer's recursion must not see.
+  if (nested_deeper_than(root, kMaxTomlDepth))
+    throw std::invalid_argument("meta_to_toml: tables and arrays nested more than " +
+                                std::to_string(kMaxTomlDepth) + " levels deep");
   TomlWriter w;
   w.table(root.table(), {}, false);
   return w.finish();
 }
 
 MetaValue meta_from_toml(std::string_view text, const std::string& source_name) {
+  check_toml_depth(text, source_name);  // before toml++ and convert() recurse once per level
   toml::table doc;
   try {
     doc = toml::parse(text, source_name);
@@ -332,7 +366,7 @@ MetaValue meta_from_toml(std::string_view text, const std::string& source_name) 
     throw InputError(source_name, static_cast<int>(b.line), static_cast<int>(b.column), "",
                      std::string(e.description()));
   }
-  return convert_table(doc);
+  return convert_table(doc, source_name, 0);
 }
 
 }  // namespace skelarm::io

@@ -152,6 +152,13 @@ class HeaderParser {
   std::size_t pos_{0};
 };
 
+/// Whether `d` is a unicode string dtype ('<U<n>', or with another byte order mark) with n of
+/// at most 10 digits.
+bool is_unicode_dtype(const std::string& d) {
+  const bool digits = d.size() > 2 && d.find_first_not_of("0123456789", 2) == std::string::npos;
+  return d.size() > 2 && d.size() <= 12 && d[1] == 'U' && digits;
+}
+
 /// Product of the dimensions, or nullopt when it overflows size_t.
 std::optional<std::size_t> element_count(std::span<const std::size_t> shape) {
   std::size_t n = 1;
@@ -206,26 +213,6 @@ std::uint64_t read_le(const std::uint8_t* p, int bytes) {
   return v;
 }
 
-/// Checks that the data after the header is exactly `count` items of `item_size` bytes.
-void check_data_size(const NpyHeader& h, std::size_t total, std::size_t item_size,
-                     const std::string& file, const std::string& member) {
-  const auto count = element_count(h.shape);
-  const std::size_t have = total - h.data_offset;
-  if (!count || *count > std::numeric_limits<std::size_t>::max() / item_size)
-    throw LogFormatError(file, member,
-                         "shape " + shape_to_string(h.shape) + " is too large for any file");
-  const std::size_t need = *count * item_size;
-  if (have < need)
-    throw LogFormatError(file, member,
-                         "truncated data: shape " + shape_to_string(h.shape) + " needs " +
-                             std::to_string(need) + " bytes, the member has " +
-                             std::to_string(have));
-  if (have > need)
-    throw LogFormatError(file, member,
-                         std::to_string(have - need) + " unexpected bytes after the data (shape " +
-                             shape_to_string(h.shape) + " needs " + std::to_string(need) + ")");
-}
-
 }  // namespace
 
 LogFormatError::LogFormatError(std::string file, std::string member, std::string detail)
@@ -265,6 +252,35 @@ std::vector<std::uint8_t> encode_npy_string(std::string_view utf8) {
   for (const char32_t c : text)
     append_le(out, c, 4);
   return out;
+}
+
+std::optional<std::size_t> npy_data_bytes(const NpyHeader& h) {
+  if (h.fortran_order) return std::nullopt;
+  if (h.descr == kFloat64) {
+    const auto count = element_count(h.shape);
+    if (!count || *count > std::numeric_limits<std::size_t>::max() / 8) return std::nullopt;
+    return *count * 8;
+  }
+  if (is_unicode_dtype(h.descr) && h.descr[0] == '<' && h.shape.empty())
+    return std::stoull(h.descr.substr(2)) * 4;  // at most 10 digits: no overflow
+  return std::nullopt;
+}
+
+void check_npy_data_size(const NpyHeader& h, std::size_t member_bytes, const std::string& file,
+                         const std::string& member) {
+  const bool string = h.descr != kFloat64;
+  const std::string what = string ? "dtype '" + h.descr + "'" : "shape " + shape_to_string(h.shape);
+  const std::optional<std::size_t> need = npy_data_bytes(h);
+  if (!need) throw LogFormatError(file, member, what + " is too large for any file");
+  const std::size_t have = member_bytes - h.data_offset;
+  if (have < *need)
+    throw LogFormatError(file, member,
+                         "truncated data: " + what + " needs " + std::to_string(*need) +
+                             " bytes, the member has " + std::to_string(have));
+  if (have > *need)
+    throw LogFormatError(file, member,
+                         std::to_string(have - *need) + " unexpected bytes after the data (" +
+                             what + " needs " + std::to_string(*need) + ")");
 }
 
 NpyHeader decode_npy_header(std::span<const std::uint8_t> bytes, const std::string& file,
@@ -311,7 +327,7 @@ NpyArray decode_npy(std::span<const std::uint8_t> bytes, const std::string& file
   if (h.fortran_order)
     throw LogFormatError(file, member,
                          "Fortran-order data is not supported (fortran_order must be False)");
-  check_data_size(h, bytes.size(), 8, file, member);
+  check_npy_data_size(h, bytes.size(), file, member);
   NpyArray a;
   a.shape = std::move(h.shape);
   const std::size_t n = (bytes.size() - h.data_offset) / 8;
@@ -330,8 +346,7 @@ std::string decode_npy_string(std::span<const std::uint8_t> bytes, const std::st
                               const std::string& member) {
   const NpyHeader h = decode_npy_header(bytes, file, member);
   const std::string& d = h.descr;
-  const bool digits = d.size() > 2 && d.find_first_not_of("0123456789", 2) == std::string::npos;
-  if (!(d.size() > 2 && d[1] == 'U' && digits) || d.size() > 12) {
+  if (!is_unicode_dtype(d)) {
     throw LogFormatError(file, member, "dtype '" + d + "' is not a unicode string ('<U…')");
   }
   if (d[0] != '<')
@@ -343,17 +358,8 @@ std::string decode_npy_string(std::span<const std::uint8_t> bytes, const std::st
   if (h.fortran_order)
     throw LogFormatError(file, member,
                          "Fortran-order data is not supported (fortran_order must be False)");
-  const std::size_t chars = std::stoull(d.substr(2));  // at most 10 digits: no overflow
-  const std::size_t need = chars * 4;
-  const std::size_t have = bytes.size() - h.data_offset;
-  if (have < need)
-    throw LogFormatError(file, member,
-                         "truncated data: dtype '" + d + "' needs " + std::to_string(need) +
-                             " bytes, the member has " + std::to_string(have));
-  if (have > need)
-    throw LogFormatError(file, member,
-                         std::to_string(have - need) + " unexpected bytes after the data (dtype '" +
-                             d + "' needs " + std::to_string(need) + ")");
+  check_npy_data_size(h, bytes.size(), file, member);
+  const std::size_t chars = *npy_data_bytes(h) / 4;
   std::u32string text(chars, U'\0');
   for (std::size_t i = 0; i < chars; ++i)
     text[i] = static_cast<char32_t>(read_le(bytes.data() + h.data_offset + 4 * i, 4));

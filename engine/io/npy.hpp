@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -65,6 +66,19 @@ std::vector<std::uint8_t> encode_npy_string(std::string_view utf8);
 /// `file` and `member` name the bytes in the LogFormatError thrown on any defect.
 NpyHeader decode_npy_header(std::span<const std::uint8_t> bytes, const std::string& file,
                             const std::string& member);
+/// The size in bytes of the data after `h` for the two kinds of member this reader decodes: a
+/// '<f8' C-order array (the product of the shape × 8) and a 0-d '<U<n>' string (n × 4).
+/// nullopt for any other header (the decoders refuse those from the header alone) and for a
+/// size that does not fit size_t. Lets a reader check a member's size before reading its data.
+std::optional<std::size_t> npy_data_bytes(const NpyHeader& h);
+
+/// Throws the LogFormatError decode_npy / decode_npy_string give when a member of
+/// `member_bytes` bytes (header included) does not hold exactly the data `h` describes
+/// ("truncated data: …", "N unexpected bytes after the data (…)"). `h` must be of a kind
+/// npy_data_bytes sizes.
+void check_npy_data_size(const NpyHeader& h, std::size_t member_bytes, const std::string& file,
+                         const std::string& member);
+
 /// Decode a little-endian float64 C-order array of any rank. Throws LogFormatError on a wrong
 /// magic, version, dtype, byte order or Fortran order, a malformed header, or a data size that
 /// differs from the shape (truncated or trailing bytes).

@@ -19,14 +19,17 @@
 #include <ios>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
 
+#include "engine/io/input_file.hpp"
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/run_record.hpp"
+#include "engine/io/toml_depth.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -48,8 +51,10 @@ constexpr zip_uint16_t kDosDate1980 = (0 << 9) | (1 << 5) | 1;
 constexpr zip_uint16_t kDosMidnight = 0;
 /// Unix mode of the members: a regular file, rw-r--r--.
 constexpr zip_uint32_t kMemberMode = 0100644;
-/// Bytes read from a zip member at a time.
+/// Bytes inflated from a zip member at a time.
 constexpr std::size_t kReadChunk = 64 * 1024;
+/// The longest NPY 1.0 prefix: magic, version, header length and a header of 65 535 bytes.
+constexpr std::size_t kNpyHeaderBytesMax = 10 + 65535;
 /// Link fields of [[skeleton.links]], in the order they are written.
 constexpr const char* kLinkKeys[] = {"length", "m", "i", "rgx", "rgy", "qmin", "qmax"};
 
@@ -122,7 +127,9 @@ std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
   return out;
 }
 
-std::vector<Member> unzip_members(std::span<const std::uint8_t> bytes, const std::string& name) {
+/// The zip archive of `bytes`, opened read-only with its consistency checked.
+std::unique_ptr<zip_t, ZipDiscard> open_archive(std::span<const std::uint8_t> bytes,
+                                                const std::string& name) {
   if (bytes.empty()) throw LogFormatError(name, "", "empty file, not a zip archive");
   zip_error_t err;
   zip_error_init(&err);
@@ -146,46 +153,116 @@ std::vector<Member> unzip_members(std::span<const std::uint8_t> bytes, const std
   }
   zip_error_fini(&err);
   (void)source.release();  // the archive owns it now
-  std::unique_ptr<zip_t, ZipDiscard> archive(raw);
+  return std::unique_ptr<zip_t, ZipDiscard>(raw);
+}
 
-  std::vector<Member> members;
-  const zip_int64_t count = zip_get_num_entries(raw, 0);
-  std::vector<std::uint8_t> chunk(kReadChunk);
+/// A zip entry as its directory describes it, before any of it is inflated.
+struct ZipEntry {
+  zip_uint64_t index;
+  std::string name;
+  zip_uint64_t size;  ///< the declared uncompressed size (zip64 sizes included)
+};
+
+/// The entries of the archive, their declared sizes summed and checked against the limit.
+std::vector<ZipEntry> list_entries(zip_t* archive, const std::string& name) {
+  std::vector<ZipEntry> entries;
+  const zip_int64_t count = zip_get_num_entries(archive, 0);
+  zip_uint64_t total = 0;
   for (zip_int64_t e = 0; e < count; ++e) {
     const auto index = static_cast<zip_uint64_t>(e);
     zip_stat_t st;
     zip_stat_init(&st);
-    if (zip_stat_index(raw, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) || !st.name ||
+    if (zip_stat_index(archive, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) || !st.name ||
         !(st.valid & ZIP_STAT_SIZE))
-      throw LogFormatError(name, "",
-                           "cannot read zip entry " + std::to_string(e) + ": " + zip_strerror(raw));
-    Member m{st.name, {}};
+      throw LogFormatError(
+          name, "", "cannot read zip entry " + std::to_string(e) + ": " + zip_strerror(archive));
+    ZipEntry entry{.index = index, .name = st.name, .size = st.size};
     try {
-      (void)utf8_to_utf32(m.name);
-    } catch (const std::invalid_argument& e) {
-      throw LogFormatError(name, "", "member name is not UTF-8 (" + std::string(e.what()) + ")");
+      (void)utf8_to_utf32(entry.name);
+    } catch (const std::invalid_argument& err) {
+      throw LogFormatError(name, "", "member name is not UTF-8 (" + std::string(err.what()) + ")");
     }
-    std::unique_ptr<zip_file_t, ZipFileClose> file(zip_fopen_index(raw, index, 0));
-    if (!file)
-      throw LogFormatError(name, m.name, std::string("cannot open member: ") + zip_strerror(raw));
-    m.bytes.reserve(static_cast<std::size_t>(std::min<zip_uint64_t>(st.size, 1u << 24)));
-    for (;;) {
-      const zip_int64_t got = zip_fread(file.get(), chunk.data(), chunk.size());
-      if (got < 0)
-        throw LogFormatError(
-            name, m.name,
-            std::string("corrupt member (libzip: ") + zip_file_strerror(file.get()) + ")");
-      if (got == 0) break;
-      if (static_cast<zip_uint64_t>(got) > st.size - m.bytes.size())
-        throw LogFormatError(name, m.name, "corrupt member: more data than its zip entry says");
-      m.bytes.insert(m.bytes.end(), chunk.begin(), chunk.begin() + got);
-    }
-    if (m.bytes.size() != st.size)
-      throw LogFormatError(name, m.name,
-                           "truncated member: " + std::to_string(m.bytes.size()) + " of " +
-                               std::to_string(st.size) + " bytes");
-    members.push_back(std::move(m));
+    if (entry.size > kMaxLogDataBytes - total)
+      throw LogFormatError(name, entry.name,
+                           "the zip entry declares " + std::to_string(entry.size) +
+                               " bytes uncompressed, which makes " +
+                               std::to_string(total + entry.size) +
+                               " bytes with the members before it, more than the " +
+                               std::to_string(kMaxLogDataBytes) + " bytes a log may hold");
+    total += entry.size;
+    entries.push_back(std::move(entry));
   }
+  return entries;
+}
+
+/// Inflates `file` into `out` until it holds `size` bytes or the member ends, `chunk` bytes at
+/// a time.
+void inflate_until(zip_file_t* file, std::vector<std::uint8_t>& out, std::size_t size,
+                   std::vector<std::uint8_t>& chunk, const std::string& name,
+                   const std::string& member) {
+  while (out.size() < size) {
+    const std::size_t want = std::min(chunk.size(), size - out.size());
+    const zip_int64_t got = zip_fread(file, chunk.data(), want);
+    if (got < 0)
+      throw LogFormatError(name, member,
+                           std::string("corrupt member (libzip: ") + zip_file_strerror(file) + ")");
+    if (got == 0) return;
+    out.insert(out.end(), chunk.begin(), chunk.begin() + got);
+  }
+}
+
+/// One member, inflated with a bounded buffer: first its NPY header, which must describe data
+/// of the size the zip entry declares and within the limit; then the data, up to the declared
+/// size and no further. A member whose header a decoder would refuse (not NPY, another dtype)
+/// keeps only its header bytes: the decoders' message comes from those alone.
+Member read_member(zip_t* archive, const ZipEntry& entry, std::vector<std::uint8_t>& chunk,
+                   const std::string& name) {
+  std::unique_ptr<zip_file_t, ZipFileClose> file(zip_fopen_index(archive, entry.index, 0));
+  if (!file)
+    throw LogFormatError(name, entry.name,
+                         std::string("cannot open member: ") + zip_strerror(archive));
+  Member m{entry.name, {}};
+  const auto size = static_cast<std::size_t>(entry.size);  // <= kMaxLogDataBytes
+  inflate_until(file.get(), m.bytes, std::min(size, kNpyHeaderBytesMax), chunk, name, m.name);
+  NpyHeader header;
+  try {
+    header = decode_npy_header(m.bytes, name, m.name);
+  } catch (const LogFormatError&) {
+    return m;
+  }
+  const std::optional<std::size_t> data = npy_data_bytes(header);
+  if (!data) return m;
+  if (*data > kMaxLogDataBytes - header.data_offset)
+    throw LogFormatError(name, m.name,
+                         "its header describes " + std::to_string(*data) +
+                             " bytes of data (dtype '" + header.descr + "', shape " +
+                             shape_to_string(header.shape) + "), more than the " +
+                             std::to_string(kMaxLogDataBytes) + " bytes a log may hold");
+  check_npy_data_size(header, size, name, m.name);
+  m.bytes.reserve(size);
+  inflate_until(file.get(), m.bytes, size, chunk, name, m.name);
+  if (m.bytes.size() != size)
+    throw LogFormatError(name, m.name,
+                         "truncated member: " + std::to_string(m.bytes.size()) + " of " +
+                             std::to_string(size) + " bytes");
+  std::uint8_t past_end = 0;
+  const zip_int64_t more = zip_fread(file.get(), &past_end, 1);
+  if (more < 0)
+    throw LogFormatError(
+        name, m.name,
+        std::string("corrupt member (libzip: ") + zip_file_strerror(file.get()) + ")");
+  if (more > 0)
+    throw LogFormatError(name, m.name, "corrupt member: more data than its zip entry says");
+  return m;
+}
+
+std::vector<Member> unzip_members(std::span<const std::uint8_t> bytes, const std::string& name) {
+  const std::unique_ptr<zip_t, ZipDiscard> archive = open_archive(bytes, name);
+  const std::vector<ZipEntry> entries = list_entries(archive.get(), name);
+  std::vector<Member> members;
+  std::vector<std::uint8_t> chunk(kReadChunk);
+  for (const ZipEntry& entry : entries)
+    members.push_back(read_member(archive.get(), entry, chunk, name));
   return members;
 }
 
@@ -477,6 +554,13 @@ NpyArray decode_time(const Member& member, const std::string& name) {
 MetaValue decode_meta(const Member& member, const std::string& name) {
   const std::string text = decode_npy_string(member.bytes, name, kMetaMember);
   try {
+    check_toml_depth(text, kMetaMember);
+  } catch (const InputError& e) {
+    throw LogFormatError(name, kMetaMember,
+                         "metadata at line " + std::to_string(e.line()) + ", column " +
+                             std::to_string(e.column()) + ": " + e.message());
+  }
+  try {
     return meta_from_toml(text, kMetaMember);
   } catch (const InputError& e) {
     throw LogFormatError(name, kMetaMember,
@@ -647,16 +731,13 @@ StateLog read_state_log_bytes(std::span<const std::uint8_t> bytes, std::string n
 }
 
 StateLog read_state_log(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  if (fs::is_directory(path, ec))
-    throw LogFormatError(name, "", "is a directory, not a StateLog file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogFormatError(name, "", std::string("cannot open: ") + std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                  std::istreambuf_iterator<char>());
-  if (in.bad()) throw LogFormatError(name, "", "read error");
-  return read_state_log_bytes(bytes, name);
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = read_input_file(path, kMaxLogInputBytes, "log");
+  } catch (const InputError& e) {
+    throw LogFormatError(path.string(), "", e.message());
+  }
+  return read_state_log_bytes(bytes, path.string());
 }
 
 std::string utc_timestamp_now() {

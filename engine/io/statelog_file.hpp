@@ -3,6 +3,7 @@
 /// time.npy, one <channel>.npy per channel in recording order and __meta__.npy (TOML text),
 /// deflate-compressed like numpy.savez_compressed.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
@@ -15,6 +16,10 @@
 #include "engine/sim/state_log.hpp"
 
 namespace skelarm::io {
+
+/// The most uncompressed bytes all members of one log may declare together (an array of 2 GB, or
+/// a zip bomb, is refused before it is inflated); far above any real log.
+inline constexpr std::size_t kMaxLogDataBytes = std::size_t{1} << 30;
 
 /// Write `log` to `path` atomically: the archive goes to a temporary file in the same folder
 /// that is then renamed over `path`, so `path` is either the complete new file or untouched.
@@ -33,7 +38,9 @@ void write_state_log(const StateLog& log, std::ostream& out);
 /// The bytes write_state_log writes.
 std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log);
 
-/// Read a .sklog.npz, e.g. one written by write_state_log or by the Python implementation.
+/// Read a .sklog.npz, e.g. one written by write_state_log or by the Python implementation. The
+/// file is read as read_input_file reads input: a regular file of at most kMaxLogInputBytes
+/// (a FIFO, device or folder is refused before anything is read).
 /// Channels come in archive order with the unit, label and columns of [channels.<name>] (empty
 /// when undescribed); the arm from [skeleton] (its gravity from [extra.run] grav_vec when that
 /// is two numbers, else zero); [extra] into `extra`; every other top-level key, and keys of
@@ -63,9 +70,14 @@ struct NpzMember {
 /// A zip archive of `members` in the given order, deflate-compressed (method 8, zlib level 1),
 /// every time stamp 1980-01-01 00:00 and mode 0644: identical input gives identical bytes.
 std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members);
-/// The members of a zip archive in archive order, each fully decompressed and checked (CRC,
-/// size). Throws LogFormatError naming `name` (and the member) when the bytes are not a zip
-/// archive or a member cannot be read. Does not look inside the members.
+/// The members of a zip archive in archive order, decompressed and checked (CRC, size) with a
+/// bounded buffer. Before inflating, the declared sizes must sum to at most kMaxLogDataBytes,
+/// and a member's NPY header must describe data of its declared size ('<f8' arrays and 0-d
+/// '<U…' strings; check_npy_data_size's message otherwise); a member inflating past its
+/// declared size is refused. A member whose NPY header the decoders refuse from the header
+/// alone (not NPY, another dtype, Fortran order) keeps only its first bytes (at most the
+/// longest NPY header). Throws LogFormatError naming `name` (and the member) when the bytes
+/// are not a zip archive or a member cannot be read.
 std::vector<NpzMember> read_npz(std::span<const std::uint8_t> bytes, const std::string& name);
 
 /// The current UTC time as ISO 8601 with microseconds, e.g. "2026-12-13T15:06:33.252407+00:00".

@@ -16,6 +16,8 @@
 #include <tuple>
 #include <utility>
 
+#include "engine/io/toml_depth.hpp"
+
 namespace skelarm::io::detail {
 
 /// The parsed tree and the name messages use for its file; shared by every reader into it.
@@ -610,6 +612,7 @@ TableReader::~TableReader() {
 TableReader TableReader::parse(std::string_view toml_text, const std::string& source_name) {
   auto doc = std::make_shared<Document>();
   doc->file = source_name;
+  check_toml_depth(toml_text, source_name);  // before toml++ recurses once per level
   const Guarded g = guard_toml(toml_text);
   doc->root = parse_guarded(g.changed ? std::string_view(g.text) : toml_text, source_name, g);
   auto impl = std::make_unique<Impl>();

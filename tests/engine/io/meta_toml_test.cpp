@@ -239,3 +239,32 @@ TEST_CASE("meta_toml: bad input to the writer", "[io][npz][meta]") {
   root["s"]["bad"] = "\xff";
   CHECK_THROWS_WITH(meta_to_toml(root), Contains("meta_to_toml: s.bad: invalid UTF-8 at byte 0"));
 }
+
+TEST_CASE("meta_toml: nesting deeper than the limit is refused both ways", "[io][npz][meta]") {
+  // 10 000 levels of [extra] metadata, as arrays, inline tables and a dotted header: located
+  // errors before toml++ or the conversion recurse.
+  const std::string arrays =
+      "schema_version = 1\n[extra]\nx = " + std::string(10000, '[') + std::string(10000, ']');
+  CHECK_THROWS_WITH(meta_from_toml(arrays, "meta.toml"),
+                    StartsWith("meta.toml:3:68: tables and arrays nested more than 64 levels"));
+  std::string header = "[extra";
+  for (int i = 0; i < 10000; ++i)
+    header += ".a";
+  CHECK_THROWS_WITH(meta_from_toml(header + "]\nx = 1\n", "meta.toml"),
+                    StartsWith("meta.toml:1:1: tables and arrays nested more than 64 levels"));
+  // At the limit it reads, and writes back to the same tree.
+  const std::string at_limit = "x = " + std::string(64, '[') + std::string(64, ']') + "\n";
+  const MetaValue tree = meta_from_toml(at_limit, "meta.toml");
+  CHECK(meta_from_toml(meta_to_toml(tree), "again.toml") == tree);
+
+  // The writer refuses what the reader would: one level more.
+  MetaValue deep = Array{};
+  for (int i = 0; i < 64; ++i)
+    deep = Array{deep};
+  MetaValue root;
+  root["x"] = deep;
+  CHECK_THROWS_WITH(meta_to_toml(root),
+                    Equals("meta_to_toml: tables and arrays nested more than 64 levels deep"));
+  root["x"] = deep.array().front();
+  CHECK(meta_from_toml(meta_to_toml(root), "w.toml") == root);
+}

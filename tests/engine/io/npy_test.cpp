@@ -345,3 +345,33 @@ TEST_CASE("npy: mutated inputs never crash the decoder", "[io][npz][npy]") {
   CHECK(decoded + rejected == kMutants);
   CHECK(rejected > 0);
 }
+
+TEST_CASE("npy: the data size a header describes, checked before reading the data",
+          "[io][npz][npy]") {
+  using skelarm::io::check_npy_data_size;
+  using skelarm::io::npy_data_bytes;
+  using skelarm::io::NpyHeader;
+  const NpyHeader f8{.descr = "<f8", .fortran_order = false, .shape = {3, 2}, .data_offset = 128};
+  CHECK(npy_data_bytes(f8) == std::optional<std::size_t>(48));
+  CHECK(npy_data_bytes({.descr = "<U5", .shape = {}}) == std::optional<std::size_t>(20));
+  CHECK(npy_data_bytes({.descr = "<f8", .shape = {}}) == std::optional<std::size_t>(8));
+  CHECK(npy_data_bytes({.descr = "<f8", .shape = {0, 7}}) == std::optional<std::size_t>(0));
+  // Kinds the decoders refuse from the header alone, and sizes beyond size_t: no size.
+  CHECK_FALSE(npy_data_bytes({.descr = "<i8", .shape = {3}}));
+  CHECK_FALSE(npy_data_bytes({.descr = ">f8", .shape = {3}}));
+  CHECK_FALSE(npy_data_bytes({.descr = "<f8", .fortran_order = true, .shape = {3}}));
+  CHECK_FALSE(npy_data_bytes({.descr = "<U5", .shape = {2}}));
+  CHECK_FALSE(npy_data_bytes({.descr = "<f8", .shape = {std::size_t{1} << 62, 4}}));
+  // A 2 GB array is sized (the caller holds it against its limit).
+  CHECK(npy_data_bytes({.descr = "<f8", .shape = {250000000}}) ==
+        std::optional<std::size_t>(2000000000));
+
+  CHECK_NOTHROW(check_npy_data_size(f8, 128 + 48, "f", "m"));
+  CHECK_THROWS_WITH(check_npy_data_size(f8, 128 + 40, "f", "m"),
+                    Equals("f: m: truncated data: shape (3, 2) needs 48 bytes, the member has 40"));
+  CHECK_THROWS_WITH(check_npy_data_size(f8, 128 + 2048, "f", "m"),
+                    Equals("f: m: 2000 unexpected bytes after the data (shape (3, 2) needs 48)"));
+  CHECK_THROWS_WITH(
+      check_npy_data_size({.descr = "<U3", .shape = {}, .data_offset = 64}, 64 + 13, "f", "m"),
+      Equals("f: m: 1 unexpected bytes after the data (dtype '<U3' needs 12)"));
+}

@@ -1,6 +1,7 @@
 // Tests of engine/io/statelog_file.cpp: .sklog.npz round trips, numpy interoperability, the
 // reference implementation's files, byte determinism, atomic writing and malformed archives.
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -28,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
 using Catch::Matchers::Equals;
 using Catch::Matchers::StartsWith;
 using Catch::Matchers::WithinAbs;
@@ -178,6 +180,34 @@ Bytes member_bytes(const std::vector<NpzMember>& members, const std::string& nam
     if (m.name == name) return m.bytes;
   FAIL("no member " << name);
   return {};
+}
+
+/// `zip` (as write_npz writes it: no zip64, no data descriptors) with the uncompressed size its
+/// local and central headers declare for member `name` set to `size`.
+Bytes with_declared_size(Bytes zip, const std::string& name, std::uint32_t size) {
+  const auto u16 = [&](std::size_t at) {
+    return std::size_t{zip[at]} | std::size_t{zip[at + 1]} << 8;
+  };
+  const auto put32 = [&](std::size_t at) {
+    for (int b = 0; b < 4; ++b)
+      zip[at + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(size >> (8 * b));
+  };
+  int patched = 0;
+  for (std::size_t at = 0; at + 46 < zip.size(); ++at) {
+    if (zip[at] != 'P' || zip[at + 1] != 'K') continue;
+    const bool local = zip[at + 2] == 3 && zip[at + 3] == 4;
+    const bool central = zip[at + 2] == 1 && zip[at + 3] == 2;
+    if (!local && !central) continue;
+    const std::size_t name_at = at + (local ? 30 : 46);
+    const std::size_t name_len = u16(at + (local ? 26 : 28));
+    if (name_len != name.size() ||
+        !std::equal(name.begin(), name.end(), zip.begin() + static_cast<std::ptrdiff_t>(name_at)))
+      continue;
+    put32(at + (local ? 22 : 24));
+    ++patched;
+  }
+  REQUIRE(patched == 2);
+  return zip;
 }
 
 Bytes meta_member(const std::string& toml) {
@@ -693,8 +723,8 @@ TEST_CASE("statelog_file: malformed archives are rejected with a message", "[io]
       (void)skelarm::io::read_state_log("/nonexistent/run.sklog.npz");
       FAIL("read a missing file");
     } catch (const LogFormatError& e) {
-      CHECK_THAT(e.what(), Equals("/nonexistent/run.sklog.npz: cannot open: No such file or "
-                                  "directory"));
+      CHECK_THAT(e.what(), Equals("/nonexistent/run.sklog.npz: cannot open the log: No such file "
+                                  "or directory"));
     }
   }
 }
@@ -722,4 +752,76 @@ TEST_CASE("statelog_file: mutated archives never crash the reader", "[io][npz][s
     }
   }
   CHECK(rejected > kMutants / 2);
+}
+
+TEST_CASE("statelog_file: a zip bomb is refused before it inflates",
+          "[io][npz][statelog][hostile]") {
+  const auto members = small_members();
+  const std::string p = "bad.sklog.npz: ";
+  const Bytes good = skelarm::io::write_npz(members);
+  const std::size_t q_size = member_bytes(members, "q.npy").size();
+
+  SECTION("a header claiming a 2 GB array") {
+    const Bytes empty = skelarm::io::encode_npy({}, std::vector<std::size_t>{0});
+    std::string text(empty.begin(), empty.end());
+    const std::size_t at = text.find("(0,), }        ");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 15, "(250000000,), }");
+    CHECK_THAT(read_error(replaced(members, "q.npy", Bytes(text.begin(), text.end()))),
+               Equals(p + "q.npy: its header describes 2000000000 bytes of data (dtype '<f8', "
+                          "shape (250000000,)), more than the 1073741824 bytes a log may hold"));
+  }
+  SECTION("declared sizes above the limit, alone or in total") {
+    CHECK_THAT(read_error(with_declared_size(good, "q.npy", 0xF0000000u)),
+               StartsWith(p + "q.npy: the zip entry declares 4026531840 bytes uncompressed, "
+                              "which makes "));
+    std::vector<NpzMember> two = members;
+    two.push_back({"r.npy", member_bytes(members, "q.npy")});
+    Bytes b = with_declared_size(skelarm::io::write_npz(two), "q.npy", 600u << 20);
+    b = with_declared_size(b, "r.npy", 600u << 20);
+    CHECK_THAT(read_error(b), Contains(p + "r.npy: the zip entry declares 629145600 bytes"));
+    CHECK_THAT(read_error(b), EndsWith("more than the 1073741824 bytes a log may hold"));
+  }
+  SECTION("a declared size that differs from the header's, before inflating") {
+    CHECK_THAT(
+        read_error(with_declared_size(good, "q.npy", static_cast<std::uint32_t>(q_size - 8))),
+        Equals(p + "q.npy: truncated data: shape (3, 2) needs 48 bytes, the member has 40"));
+    CHECK_THAT(
+        read_error(with_declared_size(good, "q.npy", static_cast<std::uint32_t>(q_size + 500000))),
+        Equals(p + "q.npy: 500000 unexpected bytes after the data (shape (3, 2) needs 48)"));
+  }
+  SECTION("a member inflating past its declared size") {
+    Bytes padded = member_bytes(members, "q.npy");
+    padded.resize(padded.size() + 100000, 0);
+    const Bytes b = with_declared_size(replaced(members, "q.npy", padded), "q.npy",
+                                       static_cast<std::uint32_t>(q_size));
+    const std::string err = read_error(b);
+    CHECK_THAT(err, StartsWith(p + "q.npy: corrupt member"));
+  }
+  SECTION("a member that is not NPY keeps only its first bytes") {
+    const std::vector<NpzMember> notes{{"notes.txt", Bytes(200000, 'a')}};
+    const auto read = skelarm::io::read_npz(skelarm::io::write_npz(notes), "n");
+    REQUIRE(read.size() == 1);
+    CHECK(read[0].bytes == Bytes(10 + 65535, 'a'));
+  }
+}
+
+TEST_CASE("statelog_file: logs are read only from regular files", "[io][npz][statelog][hostile]") {
+  const TempDir dir;
+  const fs::path fifo = dir.path / "fifo.sklog.npz";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const auto error_of = [](const fs::path& path) {
+    try {
+      (void)skelarm::io::read_state_log(path);
+    } catch (const LogFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(error_of("/dev/zero"),
+             Equals("/dev/zero: the log is a character device; skelarm reads regular files only"));
+  CHECK_THAT(error_of(fifo),
+             Equals(fifo.string() + ": the log is a FIFO; skelarm reads regular files only"));
+  CHECK_THAT(error_of(dir.path),
+             Equals(dir.path.string() + ": the log is a folder; skelarm reads regular files only"));
 }
