@@ -70,14 +70,6 @@ BoundedResult check_refused(const ParseSandbox& box, const std::vector<std::stri
   return r;
 }
 
-/// `n` dotted segments a.a.a…
-std::string dotted(int n) {
-  std::string s = "a";
-  for (int i = 1; i < n; ++i)
-    s += ".a";
-  return s;
-}
-
 }  // namespace
 
 TEST_CASE("hostile: a log that is a device or a FIFO is refused unread", "[cli][hostile]") {
@@ -142,7 +134,10 @@ TEST_CASE("hostile: scenario and override TOML nested 10 000 deep is a located e
   const std::string too_deep = "tables and arrays nested more than 64 levels deep";
   box.write("deep.toml", "x = " + std::string(10000, '[') + std::string(10000, ']') + "\n");
   check_refused(box, {"run", "deep.toml", "--out", "d"}, "deep.toml:1:69: " + too_deep);
-  box.write("header.toml", "name = \"h\"\n[" + dotted(10000) + "]\nx = 1\n");
+  std::string header = "name = \"h\"\n[a";  // 10 000 dotted tables
+  for (int i = 1; i < 10000; ++i)
+    header += ".a";
+  box.write("header.toml", header + "]\nx = 1\n");
   check_refused(box, {"run", "header.toml", "--out", "d"}, "header.toml:2:1: " + too_deep);
   std::string inline_tables = "kp = ";
   for (int i = 0; i < 10000; ++i)
