@@ -53,8 +53,8 @@ constexpr zip_uint16_t kDosMidnight = 0;
 constexpr zip_uint32_t kMemberMode = 0100644;
 /// Bytes inflated from a zip member at a time.
 constexpr std::size_t kReadChunk = 64 * 1024;
-/// The longest NPY 1.0 prefix: magic, version, header length and a header of 65 535 bytes.
-constexpr std::size_t kNpyHeaderBytesMax = 10 + 65535;
+/// The fixed start of an NPY 1.0 member: magic (6), version (2), header length (2).
+constexpr std::size_t kNpyPrefixBytes = 10;
 /// Link fields of [[skeleton.links]], in the order they are written.
 constexpr const char* kLinkKeys[] = {"length", "m", "i", "rgx", "rgy", "qmin", "qmax"};
 
@@ -211,10 +211,16 @@ void inflate_until(zip_file_t* file, std::vector<std::uint8_t>& out, std::size_t
   }
 }
 
+[[noreturn]] void truncated_member(const Member& m, std::size_t declared, const std::string& name) {
+  throw LogFormatError(name, m.name,
+                       "truncated member: " + std::to_string(m.bytes.size()) + " of " +
+                           std::to_string(declared) + " bytes");
+}
+
 /// One member, inflated with a bounded buffer: first its NPY header, which must describe data
 /// of the size the zip entry declares and within the limit; then the data, up to the declared
 /// size and no further. A member whose header a decoder would refuse (not NPY, another dtype)
-/// keeps only its header bytes: the decoders' message comes from those alone.
+/// keeps only its prefix and header bytes: the decoders' message comes from those alone.
 Member read_member(zip_t* archive, const ZipEntry& entry, std::vector<std::uint8_t>& chunk,
                    const std::string& name) {
   std::unique_ptr<zip_file_t, ZipFileClose> file(zip_fopen_index(archive, entry.index, 0));
@@ -223,7 +229,15 @@ Member read_member(zip_t* archive, const ZipEntry& entry, std::vector<std::uint8
                          std::string("cannot open member: ") + zip_strerror(archive));
   Member m{entry.name, {}};
   const auto size = static_cast<std::size_t>(entry.size);  // <= kMaxLogDataBytes
-  inflate_until(file.get(), m.bytes, std::min(size, kNpyHeaderBytesMax), chunk, name, m.name);
+  // The NPY prefix (magic, version, header length), then the header it announces.
+  std::size_t prefix = std::min(size, kNpyPrefixBytes);
+  inflate_until(file.get(), m.bytes, prefix, chunk, name, m.name);
+  if (m.bytes.size() == kNpyPrefixBytes && std::memcmp(m.bytes.data(), "\x93NUMPY", 6) == 0) {
+    prefix =
+        std::min(size, kNpyPrefixBytes + (std::size_t{m.bytes[8]} | std::size_t{m.bytes[9]} << 8));
+    inflate_until(file.get(), m.bytes, prefix, chunk, name, m.name);
+  }
+  if (m.bytes.size() != prefix) truncated_member(m, size, name);
   NpyHeader header;
   try {
     header = decode_npy_header(m.bytes, name, m.name);
@@ -241,10 +255,7 @@ Member read_member(zip_t* archive, const ZipEntry& entry, std::vector<std::uint8
   check_npy_data_size(header, size, name, m.name);
   m.bytes.reserve(size);
   inflate_until(file.get(), m.bytes, size, chunk, name, m.name);
-  if (m.bytes.size() != size)
-    throw LogFormatError(name, m.name,
-                         "truncated member: " + std::to_string(m.bytes.size()) + " of " +
-                             std::to_string(size) + " bytes");
+  if (m.bytes.size() != size) truncated_member(m, size, name);
   std::uint8_t past_end = 0;
   const zip_int64_t more = zip_fread(file.get(), &past_end, 1);
   if (more < 0)

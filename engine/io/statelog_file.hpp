@@ -75,9 +75,9 @@ std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members);
 /// and a member's NPY header must describe data of its declared size ('<f8' arrays and 0-d
 /// '<U…' strings; check_npy_data_size's message otherwise); a member inflating past its
 /// declared size is refused. A member whose NPY header the decoders refuse from the header
-/// alone (not NPY, another dtype, Fortran order) keeps only its first bytes (at most the
-/// longest NPY header). Throws LogFormatError naming `name` (and the member) when the bytes
-/// are not a zip archive or a member cannot be read.
+/// alone (not NPY, another dtype, Fortran order) keeps only its first bytes (the NPY prefix
+/// and the header it announces). Throws LogFormatError naming `name` (and the member) when the
+/// bytes are not a zip archive or a member cannot be read.
 std::vector<NpzMember> read_npz(std::span<const std::uint8_t> bytes, const std::string& name);
 
 /// The current UTC time as ISO 8601 with microseconds, e.g. "2026-12-13T15:06:33.252407+00:00".

@@ -798,11 +798,19 @@ TEST_CASE("statelog_file: a zip bomb is refused before it inflates",
     const std::string err = read_error(b);
     CHECK_THAT(err, StartsWith(p + "q.npy: corrupt member"));
   }
-  SECTION("a member that is not NPY keeps only its first bytes") {
+  SECTION("a member that is not an array of doubles or a string keeps only its first bytes") {
     const std::vector<NpzMember> notes{{"notes.txt", Bytes(200000, 'a')}};
     const auto read = skelarm::io::read_npz(skelarm::io::write_npz(notes), "n");
     REQUIRE(read.size() == 1);
-    CHECK(read[0].bytes == Bytes(10 + 65535, 'a'));
+    CHECK(read[0].bytes == Bytes(10, 'a'));  // a wrong magic: the header is not read
+    // A header that is not float64 or a string: the data is not inflated either.
+    Bytes ints =
+        skelarm::io::encode_npy(std::vector<double>(20000), std::vector<std::size_t>{20000});
+    const std::size_t header_end = ints.size() - 20000 * 8;
+    ints[std::string(ints.begin(), ints.end()).find("<f8") + 1] = 'i';
+    const auto int_read = skelarm::io::read_npz(skelarm::io::write_npz({{{"i.npy", ints}}}), "n");
+    CHECK(int_read[0].bytes ==
+          Bytes(ints.begin(), ints.begin() + static_cast<std::ptrdiff_t>(header_end)));
   }
 }
 
