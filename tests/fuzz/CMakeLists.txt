@@ -1,6 +1,9 @@
-# libFuzzer targets for the two parsers of untrusted files (SKELARM_FUZZ=ON, clang only):
-#   scenario_fuzz  skelarm::io::parse_scenario    (scenario TOML)
-#   npz_fuzz       skelarm::io::read_state_log_bytes (.sklog.npz)
+# libFuzzer targets for the parsers of untrusted files and what follows them (SKELARM_FUZZ=ON,
+# clang only):
+#   scenario_fuzz   skelarm::io::parse_scenario    (scenario TOML)
+#   npz_fuzz        skelarm::io::read_state_log_bytes (.sklog.npz)
+#   export_fuzz     a parsed log -> CSV / JSON / .sklog.npz export and export-config's TOML
+#   meta_toml_fuzz  skelarm::io::meta_from_toml / meta_to_toml (a log's metadata TOML)
 # A separate configuration, e.g. (tests/fuzz/run.sh does this and runs both for a bounded time):
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DSKELARM_FUZZ=ON \
 #     -DSKELARM_BUILD_TESTS=OFF -DSKELARM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
@@ -26,9 +29,9 @@ foreach(lib skelarm_engine skelarm_io)
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
 endforeach()
 
-find_package(nlohmann_json 3 REQUIRED)  # npz_fuzz checks that the JSON export parses
+find_package(nlohmann_json 3 REQUIRED)  # the log targets check that the JSON export parses
 
-foreach(target scenario_fuzz npz_fuzz)
+foreach(target scenario_fuzz npz_fuzz export_fuzz meta_toml_fuzz)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE skelarm::io skelarm::engine nlohmann_json::nlohmann_json)
   skelarm_target_defaults(${target})

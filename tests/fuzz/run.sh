@@ -1,25 +1,32 @@
 #!/usr/bin/env bash
 # Bounded fuzzing step for CI: build the libFuzzer configuration (clang) and run each target
-# for a fixed time on a temporary copy of its seed corpus (the repository is not modified).
+# for its share of a fixed time budget on a temporary copy of its seed corpus (the repository
+# is not modified). The targets run SKELARM_FUZZ_PARALLEL at a time, in waves, and each gets
+# budget / waves seconds, so the whole fuzzing stage takes about the budget.
 # Exits non-zero when the build fails or any target reports a crash, a sanitizer finding, a
 # timeout or an out-of-memory; the reproducing input is kept in the artifact folder.
 #
 # Environment (all optional):
-#   SKELARM_FUZZ_BUILD_DIR  build folder               (default: <repo>/build-fuzz)
-#   SKELARM_FUZZ_TIME       seconds per target         (default: 60)
-#   SKELARM_FUZZ_JOBS       build parallelism          (default: 2)
-#   SKELARM_FUZZ_ARTIFACTS  where reproducers go       (default: <build dir>/fuzz-artifacts)
-#   SKELARM_FUZZ_TARGETS    targets to run             (default: "scenario npz")
-#   SKELARM_FUZZ_PARALLEL   1: run the targets at once (default), 0: one after the other
+#   SKELARM_FUZZ_BUILD_DIR  build folder                        (default: <repo>/build-fuzz)
+#   SKELARM_FUZZ_BUDGET     seconds of fuzzing in all           (default: 80)
+#   SKELARM_FUZZ_TIME       seconds per target, instead of its share of the budget
+#   SKELARM_FUZZ_JOBS       build parallelism                   (default: 2)
+#   SKELARM_FUZZ_ARTIFACTS  where reproducers go                (default: <build dir>/fuzz-artifacts)
+#   SKELARM_FUZZ_TARGETS    targets to run          (default: "scenario npz export meta_toml")
+#   SKELARM_FUZZ_PARALLEL   targets fuzzed at once              (default: 2, one per core)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${SKELARM_FUZZ_BUILD_DIR:-$root/build-fuzz}"
-seconds="${SKELARM_FUZZ_TIME:-60}"
+budget="${SKELARM_FUZZ_BUDGET:-80}"
 jobs="${SKELARM_FUZZ_JOBS:-2}"
 artifacts="${SKELARM_FUZZ_ARTIFACTS:-$build/fuzz-artifacts}"
-targets="${SKELARM_FUZZ_TARGETS:-scenario npz}"
-parallel="${SKELARM_FUZZ_PARALLEL:-1}"
+targets="${SKELARM_FUZZ_TARGETS:-scenario npz export meta_toml}"
+parallel="${SKELARM_FUZZ_PARALLEL:-2}"
+[ "$parallel" -ge 1 ] 2>/dev/null || parallel=1
+count=$(wc -w <<<"$targets")
+waves=$(( (count + parallel - 1) / parallel ))
+seconds="${SKELARM_FUZZ_TIME:-$(( budget / waves ))}"
 
 echo "== fuzz build ($build)"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DSKELARM_FUZZ=ON \
@@ -53,17 +60,19 @@ fuzz() {
 }
 
 declare -A status
-if [ "$parallel" = 1 ]; then
-  echo "== fuzzing ${targets// /, } for ${seconds} s (in parallel)"
+echo "== fuzzing ${targets// /, }: ${seconds} s each, ${parallel} at a time"
+wave=()
+run_wave() {
   declare -A pids
-  for t in $targets; do fuzz "$t" & pids[$t]=$!; done
-  for t in $targets; do if wait "${pids[$t]}"; then status[$t]=0; else status[$t]=$?; fi; done
-else
-  for t in $targets; do
-    echo "== fuzzing $t for ${seconds} s"
-    if fuzz "$t"; then status[$t]=0; else status[$t]=$?; fi
-  done
-fi
+  for t in "${wave[@]}"; do fuzz "$t" & pids[$t]=$!; done
+  for t in "${wave[@]}"; do if wait "${pids[$t]}"; then status[$t]=0; else status[$t]=$?; fi; done
+  wave=()
+}
+for t in $targets; do
+  wave+=("$t")
+  if [ "${#wave[@]}" -ge "$parallel" ]; then run_wave; fi
+done
+if [ "${#wave[@]}" -gt 0 ]; then run_wave; fi
 
 failed=()
 for t in $targets; do
