@@ -83,6 +83,8 @@ void throw_if_interrupted() {
 void install_interrupt_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // Compressing a long run's log takes seconds: a signal abandons it too.
+  io::set_log_write_cancel_check([] { return interrupt_signal() != 0; });
 }
 
 // The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative
@@ -165,12 +167,15 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
 
   const bool show = !options.quiet && stderr_is_terminal();
   const auto start = std::chrono::steady_clock::now();
+  double shown = 0.0;  // when the progress line was last written (s since start)
   built.options.progress = [&](long k, long steps) {
     throw_if_interrupted();
     if (!show) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed < 0.5 && k < steps) return;  // short runs stay quiet
+    if (elapsed < 0.5 && k < steps) return;          // short runs stay quiet
+    if (elapsed - shown < 0.1 && k < steps) return;  // ten lines a second at most
+    shown = elapsed;
     std::fprintf(stderr, "\r%s%5.1f %%  (%ld/%ld steps, %.1f s)", options.progress_label.c_str(),
                  100.0 * static_cast<double>(k) / static_cast<double>(steps), k, steps, elapsed);
     if (k == steps) std::fputc('\n', stderr);
@@ -237,6 +242,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   try {
     io::write_state_log(log, staging.path() / "run.sklog.npz");
     io::save_scenario(portable_scenario(loaded), staging.path() / "scenario.toml");
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is no output error: exit 4, "internal error"
   } catch (const std::exception& e) {
     throw OutputError(options.out.string() + ": cannot write the run's files: " + e.what());
   }

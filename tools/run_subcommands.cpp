@@ -28,8 +28,8 @@
 #include "exit_codes.hpp"
 #include "products.hpp"
 #include "report/batch.hpp"
-#include "sweep_command.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -106,12 +106,13 @@ enum class Work { simulate, read_log };
 
 /// Installs the work limits the loader checks: the caps from --max-steps, --max-log-gib,
 /// --max-frames and --max-ghosts, and the frames `p` draws. A command that only reads a log
-/// plans no steps: the step and log-memory caps do not apply to the scenario embedded in it
-/// (a run made with --max-steps raised can still be rendered and reported). Call before
+/// plans no steps: the step cap does not apply to the scenario embedded in it (a run made with
+/// --max-steps raised can still be rendered and reported); the log-memory cap does, as it bounds
+/// the log being read too. Call before
 /// loading anything.
 void install_work_limits(const ProductArgs& a, const ProductOptions& p, Work work) {
   io::WorkLimits limits = a.limits;
-  if (work == Work::read_log) limits.max_steps = limits.max_log_gib = kNoCap;
+  if (work == Work::read_log) limits.max_steps = kNoCap;
   limits.fps_override = p.fps;
   limits.frames = p.render && p.frames.value_or(true);
   io::set_work_limits(limits);
@@ -202,6 +203,7 @@ int export_config_command(const LogArgs& a) {
   install_no_work_limits();
   const StateLog log = read_log(a.log);
   const LoadedScenario loaded = scenario_from_log(log, a.log);
+  throw_if_interrupted();  // a signal while reading: nothing written
   try {
     io::save_scenario(loaded.scenario, a.file);
   } catch (const std::exception& e) {
@@ -229,6 +231,7 @@ int export_command(const LogArgs& a) {
       throw UsageError(a.log + ": " + e.what());
     }
   }
+  throw_if_interrupted();  // a signal while reading: nothing written
   if (a.format == "sklog") {
     if (a.file.empty() || a.file == "-")
       throw UsageError("export --format sklog needs -o FILE.sklog.npz");
@@ -254,6 +257,7 @@ int export_command(const LogArgs& a) {
   }
   std::ostringstream text;
   write(text);
+  throw_if_interrupted();  // a signal while formatting: nothing written
   try {
     io::write_file_atomically(a.file, text.str(), "the export");
   } catch (const std::exception& e) {

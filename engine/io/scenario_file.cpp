@@ -164,6 +164,24 @@ ReportSpec read_report(TableReader* t) {
   root.fail(message);
 }
 
+/// The animation's frames (duration × fps, or the --fps that replaces it) within the limit.
+void check_frame_limit(TableReader& root, const Scenario& s, const WorkLimits& limits) {
+  if (!limits.frames || !s.render.frames) return;
+  const double duration = s.task.duration;
+  const double fps = limits.fps_override.value_or(s.render.fps);
+  const double frames = planned_frames(duration, s.simulator.dt, fps);
+  if (frames <= limits.max_frames) return;
+  const std::string fps_name = limits.fps_override ? "--fps " : "render.fps ";
+  fail_at(root, limits.fps_override ? "" : "render", "fps",
+          "the animation would have " + count_text(frames) + " frames (task.duration " +
+              format_number(duration) + " s at " + fps_name + format_number(fps) +
+              "), more than the limit of " + count_text(limits.max_frames) +
+              "; lower the fps, set [render] frames = false or pass --no-frames" +
+              raise_hint("--max-frames"));
+}
+
+/// Steps, frames and the log's memory within the limits (in that order: the frames are what a
+/// long duration usually runs into first).
 void check_work_limits(TableReader& root, const Scenario& s) {
   const WorkLimits& limits = work_limits();
   const double duration = s.task.duration, dt = s.simulator.dt;
@@ -174,6 +192,7 @@ void check_work_limits(TableReader& root, const Scenario& s) {
                 format_number(duration) + " s / simulator.dt " + format_number(dt) +
                 " s), more than the limit of " + count_text(limits.max_steps) +
                 "; use a larger dt or a shorter duration" + raise_hint("--max-steps"));
+  check_frame_limit(root, s, limits);
   const double log_bytes = planned_log_bytes(steps, s.skeleton.links.size());
   if (log_bytes > limits.max_log_gib * 1073741824.0)
     fail_at(root, "simulator", "dt",
@@ -182,17 +201,6 @@ void check_work_limits(TableReader& root, const Scenario& s) {
                 format_number(duration) + " s / simulator.dt " + format_number(dt) +
                 " s), more than the limit of " + format_number(limits.max_log_gib) +
                 " GiB; use a larger dt or a shorter duration" + raise_hint("--max-log-gib"));
-  if (!limits.frames || !s.render.frames) return;
-  const double fps = limits.fps_override.value_or(s.render.fps);
-  const double frames = planned_frames(duration, dt, fps);
-  if (frames <= limits.max_frames) return;
-  const std::string fps_name = limits.fps_override ? "--fps " : "render.fps ";
-  fail_at(root, limits.fps_override ? "" : "render", "fps",
-          "the animation would have " + count_text(frames) + " frames (task.duration " +
-              format_number(duration) + " s at " + fps_name + format_number(fps) +
-              "), more than the limit of " + count_text(limits.max_frames) +
-              "; lower the fps, set [render] frames = false or pass --no-frames" +
-              raise_hint("--max-frames"));
 }
 
 // ---------------------------------------------------------------------------------------------

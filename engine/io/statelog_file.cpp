@@ -30,9 +30,18 @@
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/toml_depth.hpp"
+#include "engine/io/work_limits.hpp"
 
 namespace skelarm::io {
 namespace {
+
+/// The most uncompressed bytes one log read may hold: --max-log-gib when it is set (a finite
+/// work_limits().max_log_gib), else kMaxLogDataBytes.
+std::size_t log_data_cap() {
+  const double gib = work_limits().max_log_gib;
+  if (!std::isfinite(gib)) return kMaxLogDataBytes;
+  return static_cast<std::size_t>(std::min(gib * 1073741824.0, 1e18));
+}
 
 namespace fs = std::filesystem;
 using Table = MetaValue::Table;
@@ -84,6 +93,15 @@ std::string take_message(zip_error_t& err) {
   throw std::runtime_error("write_state_log: libzip failed to build the archive: " + what);
 }
 
+/// The check set_log_write_cancel_check installed (null: writes are never cancelled).
+std::atomic<bool (*)()> g_write_cancelled{nullptr};
+
+/// libzip's cancel callback, called while zip_close compresses: non-zero abandons the write.
+int write_cancelled(zip_t*, void*) {
+  bool (*check)() = g_write_cancelled.load();
+  return check != nullptr && check() ? 1 : 0;
+}
+
 std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
   zip_error_t err;
   zip_error_init(&err);
@@ -96,6 +114,8 @@ std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
   // The archive now owns one reference; keep ours so the buffer survives zip_close.
   zip_source_keep(buffer.get());
   std::unique_ptr<zip_t, ZipDiscard> archive(raw);
+  if (zip_register_cancel_callback_with_state(raw, &write_cancelled, nullptr, nullptr) != 0)
+    zip_write_failure(zip_strerror(raw));
 
   for (const Member& m : members) {
     zip_source_t* data = zip_source_buffer(raw, m.bytes.data(), m.bytes.size(), 0);
@@ -182,13 +202,13 @@ std::vector<ZipEntry> list_entries(zip_t* archive, const std::string& name) {
     } catch (const std::invalid_argument& err) {
       throw LogFormatError(name, "", "member name is not UTF-8 (" + std::string(err.what()) + ")");
     }
-    if (entry.size > kMaxLogDataBytes - total)
-      throw LogFormatError(name, entry.name,
-                           "the zip entry declares " + std::to_string(entry.size) +
-                               " bytes uncompressed, which makes " +
-                               std::to_string(total + entry.size) +
-                               " bytes with the members before it, more than the " +
-                               std::to_string(kMaxLogDataBytes) + " bytes a log may hold");
+    if (entry.size > log_data_cap() - total)
+      throw LogFormatError(
+          name, entry.name,
+          "the zip entry declares " + std::to_string(entry.size) +
+              " bytes uncompressed, which makes " + std::to_string(total + entry.size) +
+              " bytes with the members before it, more than the " + std::to_string(log_data_cap()) +
+              " bytes a log may hold" + raise_hint("--max-log-gib"));
     total += entry.size;
     entries.push_back(std::move(entry));
   }
@@ -246,12 +266,12 @@ Member read_member(zip_t* archive, const ZipEntry& entry, std::vector<std::uint8
   }
   const std::optional<std::size_t> data = npy_data_bytes(header);
   if (!data) return m;
-  if (*data > kMaxLogDataBytes - header.data_offset)
-    throw LogFormatError(name, m.name,
-                         "its header describes " + std::to_string(*data) +
-                             " bytes of data (dtype '" + header.descr + "', shape " +
-                             shape_to_string(header.shape) + "), more than the " +
-                             std::to_string(kMaxLogDataBytes) + " bytes a log may hold");
+  if (*data > log_data_cap() - header.data_offset)
+    throw LogFormatError(
+        name, m.name,
+        "its header describes " + std::to_string(*data) + " bytes of data (dtype '" + header.descr +
+            "', shape " + shape_to_string(header.shape) + "), more than the " +
+            std::to_string(log_data_cap()) + " bytes a log may hold" + raise_hint("--max-log-gib"));
   check_npy_data_size(header, size, name, m.name);
   m.bytes.reserve(size);
   inflate_until(file.get(), m.bytes, size, chunk, name, m.name);
@@ -501,6 +521,10 @@ std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log) {
   members.push_back(
       {kMetaMember, encode_npy_string(meta_to_toml(state_log_meta(log, created_at)))});
   return zip_members(members);
+}
+
+void set_log_write_cancel_check(bool (*cancelled)()) {
+  g_write_cancelled.store(cancelled);
 }
 
 void write_state_log(const StateLog& log, const std::filesystem::path& path) {

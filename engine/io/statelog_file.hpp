@@ -17,8 +17,9 @@
 
 namespace skelarm::io {
 
-/// The most uncompressed bytes all members of one log may declare together (an array of 2 GB, or
-/// a zip bomb, is refused before it is inflated); far above any real log.
+/// The most uncompressed bytes all members of one log may declare together by default (an array
+/// of 2 GB, or a zip bomb, is refused before it is inflated); far above any real log. The
+/// command line's --max-log-gib (io::work_limits().max_log_gib) sets another cap.
 inline constexpr std::size_t kMaxLogDataBytes = std::size_t{1} << 30;
 
 /// Write `log` to `path` atomically: the archive goes to a temporary file in the same folder
@@ -30,6 +31,11 @@ inline constexpr std::size_t kMaxLogDataBytes = std::size_t{1} << 30;
 /// match its width and the frame count, a string that is not UTF-8, an `unknown` key that
 /// collides with one the writer sets).
 void write_state_log(const StateLog& log, const std::filesystem::path& path);
+
+/// A check that writing a log calls while it compresses the members (a long stage: about 40 MB/s
+/// of float64 data); when it returns true the write is abandoned with std::runtime_error and
+/// nothing is written. The CLI installs its signal check; null (the default) never cancels.
+void set_log_write_cancel_check(bool (*cancelled)());
 
 /// Write `log` (the same bytes) to a stream, e.g. stdout. Throws std::ios_base::failure when
 /// the stream fails, std::invalid_argument as above.

@@ -22,8 +22,9 @@ struct WorkLimits {
   double max_steps{1e8};   ///< simulation steps, task.duration / simulator.dt
   double max_frames{1e5};  ///< animation frames planned from duration and fps
   int max_ghosts{1000};    ///< [render].ghosts
-  /// Memory of the simulated log, GiB (see planned_log_bytes): 4, the largest log skelarm reads.
-  double max_log_gib{4.0};
+  /// Memory of a log, GiB: of the simulated one (see planned_log_bytes) and of the uncompressed
+  /// members of one read (the zip-bomb cap of read_state_log; infinite = kMaxLogDataBytes).
+  double max_log_gib{1.0};
   /// The --fps that replaces [render].fps in the frame count; nullopt: the scenario's.
   std::optional<double> fps_override{};
   /// False when no frames are drawn (--no-render, --no-frames): the frame cap does not apply.

@@ -122,7 +122,9 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
   };
 
   controller.reset(t, state);
-  const long progress_every = std::max(1L, steps / 100);
+  // Every 1 % of the run, and at least every 1000 steps: the callback is also how a caller stops
+  // a long run (a signal), which must take well under a second even for slow controllers.
+  const long progress_every = std::clamp(steps / 100, 1L, 1000L);
   for (long k = 0; k < steps; ++k) {
     if (options.progress && k % progress_every == 0) options.progress(k, steps);
     if (!frame()) {

@@ -22,6 +22,7 @@
 
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/statelog_file.hpp"
+#include "engine/io/work_limits.hpp"
 #include "support/skip.hpp"
 #include "test_support.hpp"
 
@@ -769,7 +770,8 @@ TEST_CASE("statelog_file: a zip bomb is refused before it inflates",
     text.replace(at, 15, "(250000000,), }");
     CHECK_THAT(read_error(replaced(members, "q.npy", Bytes(text.begin(), text.end()))),
                Equals(p + "q.npy: its header describes 2000000000 bytes of data (dtype '<f8', "
-                          "shape (250000000,)), more than the 1073741824 bytes a log may hold"));
+                          "shape (250000000,)), more than the 1073741824 bytes a log may hold; "
+                          "raise the limit with --max-log-gib N"));
   }
   SECTION("declared sizes above the limit, alone or in total") {
     CHECK_THAT(read_error(with_declared_size(good, "q.npy", 0xF0000000u)),
@@ -780,7 +782,14 @@ TEST_CASE("statelog_file: a zip bomb is refused before it inflates",
     Bytes b = with_declared_size(skelarm::io::write_npz(two), "q.npy", 600u << 20);
     b = with_declared_size(b, "r.npy", 600u << 20);
     CHECK_THAT(read_error(b), Contains(p + "r.npy: the zip entry declares 629145600 bytes"));
-    CHECK_THAT(read_error(b), EndsWith("more than the 1073741824 bytes a log may hold"));
+    CHECK_THAT(read_error(b), EndsWith("more than the 1073741824 bytes a log may hold; raise the "
+                                       "limit with --max-log-gib N"));
+    // --max-log-gib 2 admits the declared total (the members then fail as truncated data).
+    const skelarm::io::WorkLimits saved = skelarm::io::work_limits();
+    skelarm::io::set_work_limits({.max_log_gib = 2});
+    const std::string raised = read_error(b);
+    skelarm::io::set_work_limits(saved);
+    CHECK_THAT(raised, !Contains("a log may hold"));
   }
   SECTION("a declared size that differs from the header's, before inflating") {
     CHECK_THAT(

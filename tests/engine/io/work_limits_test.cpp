@@ -77,10 +77,10 @@ TEST_CASE("work limits: a log too large for memory is a located error", "[io][li
   // 1e8 steps are within the step limit, but their log is not (8 bytes · (1 + 4 · 2) a step).
   CHECK(scenario_error(kMinimal + "[simulator]\ndt = 2e-8\n") ==
         "bad.toml:19:6: simulator.dt: the run's log would take at least 7200 MB of memory "
-        "(100000000 steps of task.duration 2 s / simulator.dt 2e-08 s), more than the limit of 4 "
+        "(100000000 steps of task.duration 2 s / simulator.dt 2e-08 s), more than the limit of 1 "
         "GiB; use a "
         "larger dt or a shorter duration; raise the limit with --max-log-gib N");
-  CHECK(scenario_error(kMinimal + "[simulator]\ndt = 4e-8\n[render]\nframes = false\n") ==
+  CHECK(scenario_error(kMinimal + "[simulator]\ndt = 2e-7\n[render]\nframes = false\n") ==
         "(no error)");
   const ScopedLimits raised(WorkLimits{.max_log_gib = 8});
   CHECK(scenario_error(kMinimal + "[simulator]\ndt = 2e-8\n[render]\nframes = false\n") ==
