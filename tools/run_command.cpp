@@ -16,6 +16,7 @@
 #include <system_error>
 
 #include "cli_values.hpp"
+#include "engine/base/cancel.hpp"
 #include "engine/base/text.hpp"
 #include "engine/io/meta_toml.hpp"
 #include "engine/io/output_folder.hpp"
@@ -85,6 +86,8 @@ void install_interrupt_handlers() {
   std::signal(SIGTERM, on_signal);
   // Compressing a long run's log takes seconds: a signal abandons it too.
   io::set_log_write_cancel_check([] { return interrupt_signal() != 0; });
+  // So does the task → joint conversion of a long reference (before the simulation starts).
+  set_cancel_check(&throw_if_interrupted);
 }
 
 // The resolved scenario as it is written out (scenario.toml, [extra.source_config]): a relative

@@ -1,4 +1,6 @@
 #include "engine/plan/conversion.hpp"
+
+#include "engine/base/cancel.hpp"
 #include "engine/base/text.hpp"
 
 #include <Eigen/Cholesky>
@@ -66,6 +68,7 @@ IkJointReference ik_joint_reference(const ArmModel& model, const TaskReference& 
   Eigen::MatrixXd q(samples, model.dof());
   IkReferenceHealth health;
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k % 256 == 0) check_cancel();
     const Eigen::Vector2d target = task.sample(times[static_cast<std::size_t>(k)]).p;
     // q_r(t_k) = IK(p_r(t_k); q0 = q_r(t_{k−1})), the first from q_start.
     const IkResult& r = k == 0 ? solver.solve(target, q_start, options)
@@ -104,6 +107,7 @@ SampledJointReference resolved_rate_joint_reference(const ArmModel& model,
   Eigen::VectorXd dq(n);
   Eigen::MatrixXd q_samples(samples, n), dq_samples(samples, n);
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k % 256 == 0) check_cancel();
     const double t = times[static_cast<std::size_t>(k)];
     const TaskSample ref = task.sample(t);
     forward_kinematics(model, kin, q);

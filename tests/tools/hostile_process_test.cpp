@@ -130,6 +130,21 @@ TEST_CASE("hostile: a signal during the simulation stops it within a second, old
   }
 }
 
+TEST_CASE("hostile: a signal during the IK conversion of a long reference stops it too",
+          "[cli][hostile][signal]") {
+  // 40 000 s at reference_dt 0.02 s: 2·10^6 IK solves before the first simulation step (with
+  // dt = 1 s the simulation itself is short). The conversion checks for the signal as it goes.
+  const fs::path root = sandbox_with_run(
+      "conversion", {{"duration = 2.0", "duration = 40000.0"}, {"dt = 0.002 ", "dt = 1.0 "}});
+  const auto before = snapshot(root);
+  for (const auto& [sig, name] : kSignals) {
+    INFO(name);
+    check_interrupted(
+        interrupt({"run", "edited.toml", "--out", "r", "--no-render"}, root, sig, 0.3), sig, root,
+        before);
+  }
+}
+
 TEST_CASE("hostile: a signal in the frame loop of run and render stops it, old output kept",
           "[cli][hostile][signal]") {
   const fs::path root = sandbox_with_run("frames");
