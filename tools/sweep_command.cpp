@@ -255,8 +255,9 @@ std::pair<CLI::App*, std::function<int()>> add_sweep(CLI::App& app) {
   sub->add_flag("--no-render", sa->no_render, "skip the pictures of each run");
   sub->add_flag("--quiet", sa->quiet, "only failures on stderr");
   sub->footer(
-      "Examples:\n  skelarm sweep scenarios/gain_sweep.toml --list\n"
-      "  skelarm sweep scenarios/gain_sweep.toml --shard 0/4 --out $SCRATCH/gains");
+      "Examples:\n  skelarm sweep scenarios/reach.toml --sweep scenarios/sweeps/gains.toml --list\n"
+      "  skelarm sweep scenarios/reach.toml --sweep scenarios/sweeps/gains.toml --shard 0/4 --out "
+      "$SCRATCH/gains");
   return {sub, [sa] { return sweep_command(*sa); }};
 }
 

@@ -12,7 +12,7 @@ on:
         default: scenarios/reach.toml
       sweep:
         description: separate [sweep] file (empty = the scenario's own [sweep] table)
-        default: deploy/gains.toml
+        default: scenarios/sweeps/gains.toml
       allow_missing:
         description: merge the shards that succeeded even if one failed (--allow-missing)
         type: boolean
@@ -29,7 +29,7 @@ defaults:
 env:
   # Inputs are empty on other triggers: the same defaults.
   SCENARIO: ${{ inputs.scenario || 'scenarios/reach.toml' }}
-  SWEEP: ${{ inputs.sweep || 'deploy/gains.toml' }}
+  SWEEP: ${{ inputs.sweep || 'scenarios/sweeps/gains.toml' }}
 
 jobs:
   sweep:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Submit a skelarm sweep to Slurm: a job array of SHARDS tasks (sweep.sbatch), then the merge
 # (merge.sbatch), which waits for the array. Prints both job ids. Run it on a login node:
-#   SCENARIO=scenarios/reach.toml SWEEP=deploy/gains.toml SHARDS=8 MAX_PARALLEL=4 \
+#   SCENARIO=scenarios/reach.toml SWEEP=scenarios/sweeps/gains.toml SHARDS=8 MAX_PARALLEL=4 \
 #     deploy/slurm/submit.sh
 # Every setting is an environment variable with a default:
 #   SCENARIO      scenario TOML (required)

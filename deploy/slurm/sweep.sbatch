@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One shard of a skelarm sweep, as one task of a Slurm job array. Submit it with submit.sh
 # (which also queues the merge), or alone:
-#   SCENARIO=$PWD/scenarios/reach.toml SWEEP=$PWD/deploy/gains.toml OUT=$SCRATCH/gains \
+#   SCENARIO=$PWD/scenarios/reach.toml SWEEP=$PWD/scenarios/sweeps/gains.toml OUT=$SCRATCH/gains \
 #     sbatch --array=0-3%2 deploy/slurm/sweep.sbatch
 #
 # --array: the task IDs. skelarm takes its shard from SLURM_ARRAY_TASK_ID, _COUNT, _MIN and

@@ -221,6 +221,10 @@ void check_top_level(TableReader& root) {
     for (std::string_view k : {"dt", "enforce_limits", "gravity"})
       if (key == k) root.fail(key, belongs_in("simulator", "the top level"));
     if (key == "duration") root.fail(key, belongs_in("task", "the top level"));
+    if (key == "sweep")
+      root.fail(key,
+                "a [sweep] expands into many runs: run it with `skelarm sweep FILE` (or "
+                "list them with `skelarm sweep FILE --list`)");
     const ValueKind kind = root.optional_value(key)->kind();
     std::string message = kind == ValueKind::table || kind == ValueKind::array
                               ? "unknown section; expected one of: "

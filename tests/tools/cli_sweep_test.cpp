@@ -139,3 +139,21 @@ TEST_CASE("a sharded sweep writes the same runs as the unsharded one", "[cli][sw
   CHECK(test::read_text(dir / "whole/kp-400__kd-40/scenario.toml").find("kp = 400") !=
         std::string::npos);
 }
+
+TEST_CASE("the example sweep files expand, and run points a [sweep] to sweep", "[cli][sweep]") {
+  for (const auto& [file, runs] :
+       {std::pair{"gains.toml", 40}, std::pair{"model_error_mc.toml", 150}}) {
+    const std::string sweep = (fs::path(SKELARM_SOURCE_DIR) / "scenarios/sweeps" / file).string();
+    const auto r =
+        test::run_skelarm({"sweep", test::scenario_path("reach.toml"), "--sweep", sweep, "--list"});
+    INFO(file << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(listed_names(r.out).size() == static_cast<std::size_t>(runs));
+  }
+  const fs::path s = gain_sweep("sweep_run_hint");
+  const auto r = test::run_skelarm({"run", s.string(), "--out", (s.parent_path() / "o").string()});
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("gains.toml:") && Catch::Contains("sweep: a [sweep] expands") &&
+                        Catch::Contains("skelarm sweep FILE"));
+  CHECK_FALSE(fs::exists(s.parent_path() / "o"));
+}
