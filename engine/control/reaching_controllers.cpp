@@ -31,7 +31,6 @@ double time_varying_stiffness(double t, double k0, double alpha) {
 EndpointController::EndpointController(ArmModel model, const Eigen::Vector2d& target,
                                        double damping, double c_joint)
     : model_(std::move(model)),
-      kin_(model_),
       jacobian_(Eigen::Matrix2Xd::Zero(2, model_.dof())),
       kinematics_q_(Eigen::VectorXd::Zero(model_.dof())),
       target_(target),
@@ -49,21 +48,20 @@ void EndpointController::set_target(const Eigen::Vector2d& target) {
 
 void EndpointController::kinematics_at(const RobotState& state) {
   if (kinematics_valid_ && state.q == kinematics_q_) return;
-  forward_kinematics(model_, kin_, state.q);
-  endpoint_jacobian(kin_, jacobian_);
+  kinematics_endpoint_ = endpoint_and_jacobian(model_, state.q, jacobian_);
   kinematics_q_ = state.q;
   kinematics_valid_ = true;
 }
 
 Eigen::Vector2d EndpointController::endpoint_of(const RobotState& state) {
   kinematics_at(state);
-  return kin_.endpoint();
+  return kinematics_endpoint_;
 }
 
 void EndpointController::control(double t, const RobotState& state,
                                  Eigen::Ref<Eigen::VectorXd> tau) {
   kinematics_at(state);
-  endpoint_ = kin_.endpoint();
+  endpoint_ = kinematics_endpoint_;
   // F = K (p_eq − p) − D J q̇;  τ = Jᵀ F − c q̇
   const Eigen::Vector2d velocity = jacobian_ * state.dq;
   const Eigen::Vector2d force = stiffness(t) * (equilibrium_ - endpoint_) - damping_ * velocity;

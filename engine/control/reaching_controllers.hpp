@@ -62,14 +62,14 @@ class EndpointController : public Controller {
   virtual double stiffness(double t) const = 0;
   /// Endpoint position p(q) with the controller's workspace (m).
   Eigen::Vector2d endpoint_of(const RobotState& state);
-  /// Positions and the Jacobian at state.q in kin_/jacobian_, reused while q is unchanged (update
-  /// and control of one step see the same state).
+  /// Endpoint and Jacobian at state.q in kinematics_endpoint_/jacobian_, reused while q is
+  /// unchanged (update and control of one step see the same state).
   void kinematics_at(const RobotState& state);
 
   ArmModel model_;
-  Kinematics kin_;
   Eigen::Matrix2Xd jacobian_;
-  Eigen::VectorXd kinematics_q_;  ///< q of kin_/jacobian_
+  Eigen::Vector2d kinematics_endpoint_{Eigen::Vector2d::Zero()};  ///< p at kinematics_q_
+  Eigen::VectorXd kinematics_q_;  ///< q of kinematics_endpoint_/jacobian_
   bool kinematics_valid_{false};
   Eigen::Vector2d target_;
   Eigen::Vector2d equilibrium_;

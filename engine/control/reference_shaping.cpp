@@ -117,9 +117,14 @@ void AdaptiveShaping::reset(double t, const RobotState& state) {
 
 double AdaptiveShaping::ratio(const Eigen::Vector2d& p) {
   const double distance = (target_ - p).norm();
-  // Rapid adaptation: restart from p when it left the current reaching region.
-  if (distance > (target_ - apparent_).norm()) apparent_ = p;
-  const double r = adaptive_shaping_ratio(distance, (target_ - apparent_).norm(), epsilon_);
+  double apparent_distance = (target_ - apparent_).norm();
+  // Rapid adaptation: restart from p when it left the current reaching region (|p* − p_a| is
+  // then |p* − p|, the same operations on the same values).
+  if (distance > apparent_distance) {
+    apparent_ = p;
+    apparent_distance = distance;
+  }
+  const double r = adaptive_shaping_ratio(distance, apparent_distance, epsilon_);
   // Slow adaptation: ṗ_a = (p − p_a)/T.
   apparent_ += (timing_.dt / t_adapt_) * (p - apparent_);
   return r;

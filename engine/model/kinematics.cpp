@@ -102,6 +102,24 @@ Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q) {
   return p;
 }
 
+Eigen::Vector2d endpoint_and_jacobian(const ArmModel& model, const VecRef& q,
+                                      Eigen::Ref<Eigen::Matrix2Xd> jacobian) {
+  const int n = model.dof();
+  assert(q.size() == n && jacobian.cols() == n);
+  // Column i first holds joint i's position p_i, as propagate() accumulates it.
+  Eigen::Vector2d p(model.base_length(), 0.0);
+  double th = 0;
+  for (int i = 0; i < n; ++i) {
+    jacobian.col(i) = p;
+    th += q[i];
+    const Eigen::Vector2d d = model.link(i).length * direction(th);
+    p += d;
+  }
+  for (int i = 0; i < n; ++i)
+    jacobian.col(i) = perp(p - jacobian.col(i));
+  return p;
+}
+
 void endpoint_jacobian(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian) {
   const Eigen::Index n = kin.theta.size();
   const Eigen::Vector2d tip = kin.joint_pos.col(n);

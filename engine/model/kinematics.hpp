@@ -74,6 +74,12 @@ void forward_kinematics(const ArmModel& model, Kinematics& kin, const VecRef& q,
 /// Endpoint position p(q) (m), computed without a workspace.
 Eigen::Vector2d endpoint_position(const ArmModel& model, const VecRef& q);
 
+/// Endpoint position p(q) (m), returned, and the 2×n endpoint Jacobian at q into `jacobian`, in
+/// one pass without a workspace: the joint positions of forward_kinematics and the Jacobian of
+/// endpoint_jacobian, bit for bit, without the COM positions. Never allocates.
+Eigen::Vector2d endpoint_and_jacobian(const ArmModel& model, const VecRef& q,
+                                      Eigen::Ref<Eigen::Matrix2Xd> jacobian);
+
 /// 2×n endpoint Jacobian from positions in `kin`: column i = perp(p_tip − p_i).
 void endpoint_jacobian(const Kinematics& kin, Eigen::Ref<Eigen::Matrix2Xd> jacobian);
 /// 2×n time derivative J̇ from velocities in `kin`, so that ẍ = J q̈ + J̇ q̇.

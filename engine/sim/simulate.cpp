@@ -104,7 +104,8 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
     run.diverged_at = t;
     run.reason = why;
   };
-  // One frame: update → control → record. Returns false when the torque is not finite.
+  // One frame: update → control → record, all but the tip (see record_tip). Returns false when
+  // the torque is not finite.
   auto frame = [&]() {
     controller.update(t, state);
     controller.control(t, state, tau);
@@ -113,7 +114,6 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
     log.set(ch.dq, state.dq);
     log.set(ch.tau, tau);
     if (ch.controller >= 0) controller.record(log, ch.controller);
-    log.set(ch.tip, endpoint_position(plant, state.q));
     if (disturbed) {
       push.force = disturbance_force(options.disturbances, t);
       log.set(ch.f_ext, push.force);
@@ -128,11 +128,18 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
   for (long k = 0; k < steps; ++k) {
     if (options.progress && k % progress_every == 0) options.progress(k, steps);
     if (!frame()) {
+      log.set(ch.tip, endpoint_position(plant, state.q));
       diverge("non-finite torque from " + controller.name());
       return run;
     }
     const std::span<const PointForce> external(&push, disturbed ? 1 : 0);
-    if (!semi_implicit_euler_step(plant, ws, state, tau, options.dt, false, external)) {
+    const bool stepped =
+        semi_implicit_euler_step(plant, ws, state, tau, options.dt, false, external);
+    // The step's forward dynamics ran the plant's kinematics at the q this frame recorded (before
+    // q moved), even when the mass matrix then proved singular: its endpoint is the frame's tip,
+    // bit for bit what endpoint_position gives, without a third kinematic pass per step.
+    log.set(ch.tip, ws.dyn.kin.endpoint());
+    if (!stepped) {
       diverge("singular mass matrix");
       return run;
     }
@@ -143,7 +150,9 @@ ControlledRun simulate_controlled(const ArmModel& plant, const RobotState& initi
       return run;
     }
   }
-  if (!frame()) diverge("non-finite torque from " + controller.name());
+  const bool finite = frame();
+  log.set(ch.tip, endpoint_position(plant, state.q));
+  if (!finite) diverge("non-finite torque from " + controller.name());
   if (options.progress) options.progress(steps, steps);
   return run;
 }

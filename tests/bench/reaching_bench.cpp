@@ -1,13 +1,18 @@
 // Benchmarks of issue 13's engine parts: the 4-DoF 5 s adaptive-shaping reach (simulation only;
-// goal <= 1 ms) and each reference filter on a 10 000-sample channel (goal <= 1 ms per channel).
+// goal <= 1 ms, and as fast as the computed-torque run of the same reach and length, measured
+// side by side) and each reference filter on a 10 000-sample channel (goal <= 1 ms per channel).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <vector>
 
+#include "engine/control/controllers.hpp"
 #include "engine/control/reference_shaping.hpp"
+#include "engine/plan/conversion.hpp"
 #include "engine/plan/filters.hpp"
+#include "engine/plan/trajectory.hpp"
 #include "engine/sim/simulate.hpp"
 
 using namespace skelarm;
@@ -31,11 +36,17 @@ ArmModel reach4_arm() {
                    link(0.25, 1.0, 0.007, 0.1, 0, 150), link(0.15, 0.5, 0.003, 0.05, -20, 90)});
 }
 
-// The reach of reach4__*.toml: from 15° at every joint to (0, 0.4) m in 5 s at dt = 2 ms.
+// The start of reach4__*.toml: 15° at every joint, at rest.
+RobotState reach4_start() {
+  return RobotState{Eigen::Vector4d::Constant(15.0 * kDeg), Eigen::Vector4d::Zero()};
+}
+
+// The reach of reach4__*.toml: from 15° at every joint to (0, 0.4) m in 5 s at dt = 2 ms. The
+// controller's construction is timed with the run (it is part of every run).
 template <class MakeController>
 void run_reach4(benchmark::State& state, MakeController make_controller) {
   const ArmModel arm = reach4_arm();
-  const RobotState start{Eigen::Vector4d::Constant(15.0 * kDeg), Eigen::Vector4d::Zero()};
+  const RobotState start = reach4_start();
   ControlledOptions options;
   options.duration = 5.0;
   options.dt = 0.002;
@@ -61,6 +72,23 @@ void BM_VirtualSpringDamperReach4(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_VirtualSpringDamperReach4)->Unit(benchmark::kMillisecond);
+
+// The same reach and length under computed torque: a minimum-jerk endpoint line from the start
+// to (0, 0.4) m in 5 s, converted to joints by IK at 20 ms samples (planned once, not timed),
+// tracked with K_p = 200, K_d = 30 at every joint. The yardstick of "as fast as computed torque".
+void BM_ComputedTorqueReach4(benchmark::State& state) {
+  const ArmModel arm = reach4_arm();
+  const RobotState start = reach4_start();
+  const PointToPointTaskReference task(endpoint_position(arm, start.q), Eigen::Vector2d(0.0, 0.4),
+                                       5.0, Schedule::minimum_jerk);
+  const auto reference = std::make_shared<SampledJointReference>(
+      ik_joint_reference(arm, task, start.q, 5.0, 0.02).reference);
+  run_reach4(state, [&reference](const ArmModel& model) {
+    return ComputedTorque(model, reference, Eigen::Vector4d::Constant(200.0),
+                          Eigen::Vector4d::Constant(30.0));
+  });
+}
+BENCHMARK(BM_ComputedTorqueReach4)->Unit(benchmark::kMillisecond);
 
 // One channel of 10 000 samples at 100 Hz: a slow motion plus deterministic jitter.
 Eigen::MatrixXd recording() {

@@ -162,6 +162,31 @@ TEST_CASE("the Jacobian equals central differences of forward kinematics", "[kin
   }
 }
 
+// The fast paths the reaching controllers and the simulation loop take are exact: the same
+// operations on the same values, so a log made with them is bit-identical to one made without.
+TEST_CASE("endpoint_and_jacobian and every kinematics level give the endpoint bit for bit",
+          "[kinematics]") {
+  std::mt19937_64 rng(kSeed + 7);
+  for (int n = 1; n <= 7; ++n) {
+    const ArmModel arm = skelarm::test::random_arm(n, rng);
+    for (int k = 0; k < kStatesPerArm; ++k) {
+      INFO("n = " << n << ", state " << k);
+      const Eigen::VectorXd q = skelarm::test::random_vector(n, rng, -3.0, 3.0);
+      const Eigen::VectorXd dq = skelarm::test::random_vector(n, rng, -2.0, 2.0);
+      const Eigen::VectorXd ddq = skelarm::test::random_vector(n, rng, -5.0, 5.0);
+      Eigen::Matrix2Xd fast(2, n);
+      const Eigen::Vector2d tip = skelarm::endpoint_and_jacobian(arm, q, fast);
+      CHECK((fast.array() == jacobian_at(arm, q).array()).all());
+      CHECK((tip.array() == skelarm::endpoint_position(arm, q).array()).all());
+      Kinematics kin(arm);
+      skelarm::forward_kinematics(arm, kin, q);
+      CHECK((tip.array() == kin.endpoint().array()).all());
+      skelarm::forward_kinematics_for_dynamics<double>(arm, kin, q, dq, ddq);
+      CHECK((tip.array() == kin.endpoint().array()).all());
+    }
+  }
+}
+
 TEST_CASE("J̇ equals the difference of J along q̇, and ẍ = J q̈ + J̇ q̇", "[kinematics]") {
   std::mt19937_64 rng(kSeed + 3);
   for (int n = 1; n <= 7; ++n) {
