@@ -332,6 +332,11 @@ class RunRenderer {
 
 }  // namespace
 
+void limit_gl_threads(int threads) {
+  if (std::getenv("LP_NUM_THREADS") != nullptr) return;
+  ::setenv("LP_NUM_THREADS", std::to_string(std::max(0, threads)).c_str(), 1);
+}
+
 RenderResult render_run(const RenderInput& input, const RenderOptions& options,
                         const fs::path& out) {
   const auto wall_start = Clock::now();

@@ -18,10 +18,10 @@ namespace skelarm::render {
 /// How to render (the scenario's [render] table with command-line overrides applied): the
 /// scene settings plus what only drawing and writing need.
 struct RenderOptions : SceneOptions {
-  bool frames{true};                           ///< write frames/frame_NNNNN.png
-  Backend backend{Backend::automatic};         ///< off-screen GL implementation
-  int threads{0};                              ///< PNG encoder threads; 0 = all hardware threads
-  PngOptions png{};                            ///< PNG encoder settings
+  bool frames{true};                    ///< write frames/frame_NNNNN.png
+  Backend backend{Backend::automatic};  ///< off-screen GL implementation
+  int threads{0};    ///< PNG encoder threads; 0 = all hardware threads (a batch sets its share)
+  PngOptions png{};  ///< PNG encoder settings
   std::optional<std::filesystem::path> video;  ///< also pipe frames to ffmpeg into this .mp4
   /// Called after each frame (frame index, total); may throw to abort.
   std::function<void(long, long)> progress;
@@ -37,6 +37,12 @@ struct RenderResult {
   double encode_seconds{0.0};                ///< PNG encode + write (summed over threads)
   double wall_seconds{0.0};                  ///< the whole render_run call
 };
+
+/// Make llvmpipe rasterise with `threads` threads of its own (0: on the drawing thread) in every
+/// GL context created afterwards, by setting LP_NUM_THREADS, unless the environment sets it
+/// already (the user's choice wins). Mesa reads it when the first canvas loads it, so call this
+/// before the first canvas and before starting threads (it changes the environment).
+void limit_gl_threads(int threads);
 
 /// Render everything into `out` (frames/, path.png, plots/). Throws GlUnavailable when no GL
 /// context can be created, std::runtime_error when a file cannot be written or ffmpeg fails, or

@@ -39,6 +39,7 @@ render::RenderOptions render_options(const Scenario& s, const ProductOptions& o)
   r.ghosts = s.render.ghosts;
   r.backend = o.backend;
   r.video = o.video;
+  r.threads = o.encoder_threads;
   return r;
 }
 

@@ -74,6 +74,7 @@ struct ProductOptions {
   render::Backend backend{render::Backend::automatic};
   std::optional<std::filesystem::path> video;
   std::vector<std::string> thresholds;  ///< "metric<=value" from the command line
+  int encoder_threads{0};  ///< PNG encoder threads; 0 = one per core (a batch sets its share)
   bool quiet{false};
   std::string progress_label;
   /// Where report.html finds path.png, plots/ and frames/ when this call does not render them

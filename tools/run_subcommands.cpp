@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "batch_schedule.hpp"
 #include "cli_values.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
@@ -27,6 +28,7 @@
 #include "engine/io/work_limits.hpp"
 #include "exit_codes.hpp"
 #include "products.hpp"
+#include "render/render_run.hpp"
 #include "report/batch.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
@@ -355,19 +357,42 @@ struct BatchResults {
   std::vector<std::string> errors;
 };
 
-/// The jobs, run by a pool of `--jobs` workers (default one per core).
-BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
-                       const std::vector<LoadedScenario>& loaded, const ProductOptions& products) {
+/// Concurrent jobs: --jobs (default one per core), at most one per job.
+unsigned batch_workers(int jobs_option, std::size_t jobs) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned workers = static_cast<unsigned>(
-      std::min<std::size_t>(a.jobs > 0 ? static_cast<unsigned>(a.jobs) : hw, jobs.size()));
+  return static_cast<unsigned>(std::max<std::size_t>(
+      1, std::min<std::size_t>(jobs_option > 0 ? static_cast<unsigned>(jobs_option) : hw, jobs)));
+}
+
+/// The order the jobs start in: longest first by their estimated cost with the command line's
+/// picture overrides applied.
+std::vector<std::size_t> batch_order(const std::vector<LoadedScenario>& loaded,
+                                     const ProductOptions& p) {
+  std::vector<double> costs;
+  for (const LoadedScenario& l : loaded) {
+    const RenderSpec& r = l.scenario.render;
+    const JobPictures pictures{.render = p.render,
+                               .frames = p.frames.value_or(r.frames),
+                               .fps = p.fps.value_or(r.fps),
+                               .width = p.size ? p.size->first : r.width,
+                               .height = p.size ? p.size->second : r.height};
+    costs.push_back(estimated_job_cost(l.scenario, pictures));
+  }
+  return longest_first(costs);
+}
+
+/// The jobs, started in `order` by a pool of `workers` threads; results by job index.
+BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
+                       const std::vector<LoadedScenario>& loaded, const ProductOptions& products,
+                       const std::vector<std::size_t>& order, unsigned workers) {
   std::atomic<std::size_t> next{0}, done{0};
   BatchResults res{.codes = std::vector<int>(jobs.size(), 0),
                    .outcomes = std::vector<RunOutcome>(jobs.size()),
                    .errors = std::vector<std::string>(jobs.size())};
   std::mutex print;
   auto worker = [&] {
-    for (std::size_t i; interrupt_signal() == 0 && (i = next.fetch_add(1)) < jobs.size();) {
+    for (std::size_t k; interrupt_signal() == 0 && (k = next.fetch_add(1)) < jobs.size();) {
+      const std::size_t i = order[k];
       RunOptions o;
       o.out = fs::path(a.out) / jobs[i].folder;
       o.quiet = true;
@@ -425,13 +450,21 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
 }
 
 int batch_command(const BatchArgs& a) {
-  const ProductOptions products = products_of(a.products);
+  ProductOptions products = products_of(a.products);
   install_work_limits(a.products, products, Work::simulate);
   if (products.video) throw UsageError("--video is for one run; batch does not take it");
   const std::vector<BatchJob> jobs = batch_jobs(a);
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
+  // One thread budget for the process: each concurrent job gets its share of the cores for
+  // llvmpipe's threads and its PNG encoders (set before any worker or canvas exists).
+  const unsigned workers = batch_workers(a.jobs, jobs.size());
+  const JobThreads threads =
+      job_threads(std::max(1u, std::thread::hardware_concurrency()), workers);
+  products.encoder_threads = threads.encoder;
+  if (products.render) render::limit_gl_threads(threads.raster);
   io::claim_folder(a.out, io::FolderKind::batch);
-  const BatchResults res = run_batch(a, jobs, loaded, products);
+  const BatchResults res =
+      run_batch(a, jobs, loaded, products, batch_order(loaded, products), workers);
   throw_if_interrupted();  // an interrupted batch keeps its previous index.html and summary.json
   int code = 0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
