@@ -1,10 +1,10 @@
 #pragma once
 /// @file The order a batch starts its jobs in and the threads each job may use: longest first by
 /// an estimate made from the loaded scenarios before anything runs (so one long job does not
-/// start last and bound the batch's end), and one thread budget for the whole process (jobs ×
-/// (GL raster threads + PNG encoder threads) ≤ cores). Neither changes any output: the index and
-/// summary keep the user's order, and the pictures do not depend on thread counts.
-/// Header-only so that the CLI tests check it without linking the tool.
+/// start last and bound the batch's end), and one thread budget for the whole process (one
+/// llvmpipe rasteriser of `cores` threads, jobs × PNG encoder threads ≤ cores). Neither changes any
+/// output: the index and summary keep the user's order, and the pictures do not depend on thread
+/// counts. Header-only so that the CLI tests check it without linking the tool.
 
 #include <algorithm>
 #include <cmath>
@@ -70,19 +70,20 @@ inline std::vector<std::size_t> longest_first(const std::vector<double>& costs) 
   return order;
 }
 
-/// The threads one job of a batch may use.
+/// The threads of a batch: llvmpipe's rasteriser and each job's PNG encoder pool.
 struct JobThreads {
-  int raster{0};   ///< llvmpipe's own threads (LP_NUM_THREADS; 0 = on the drawing thread)
-  int encoder{1};  ///< PNG encoder pool
+  int raster{1};   ///< llvmpipe's threads (LP_NUM_THREADS), one pool for the whole process
+  int encoder{1};  ///< PNG encoder threads of each job
 };
 
-/// Share `cores` among `workers` concurrent jobs: each gets cores / workers (at least one),
-/// raster + encoder threads within it, at least one encoder; a share of one rasterises on the
-/// job's own thread.
+/// Share `cores` among `workers` concurrent jobs. llvmpipe has one rasteriser per process (all
+/// GL contexts share its screen, and it rasterises one scene at a time under a mutex), so its
+/// threads are not per job: it gets the cores, and each job an encoder share of
+/// cores / workers (at least one), so that workers × encoder ≤ cores.
 inline JobThreads job_threads(unsigned cores, unsigned workers) {
-  const int share = static_cast<int>(std::max(1u, cores / std::max(1u, workers)));
-  const int raster = share / 2;
-  return {.raster = raster, .encoder = std::max(1, share - raster)};
+  const unsigned n = std::max(1u, cores);
+  return {.raster = static_cast<int>(n),
+          .encoder = static_cast<int>(std::max(1u, n / std::max(1u, workers)))};
 }
 
 }  // namespace skelarm::cli

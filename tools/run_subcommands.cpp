@@ -455,8 +455,8 @@ int batch_command(const BatchArgs& a) {
   if (products.video) throw UsageError("--video is for one run; batch does not take it");
   const std::vector<BatchJob> jobs = batch_jobs(a);
   const std::vector<LoadedScenario> loaded = load_batch(jobs, a.out);
-  // One thread budget for the process: each concurrent job gets its share of the cores for
-  // llvmpipe's threads and its PNG encoders (set before any worker or canvas exists).
+  // One thread budget for the process: llvmpipe's one rasteriser gets the cores, each concurrent
+  // job its share of them for PNG encoders (set before any worker or canvas exists).
   const unsigned workers = batch_workers(a.jobs, jobs.size());
   const JobThreads threads =
       job_threads(std::max(1u, std::thread::hardware_concurrency()), workers);

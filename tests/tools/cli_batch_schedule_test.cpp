@@ -91,21 +91,21 @@ TEST_CASE("longest_first orders by decreasing cost and keeps ties in the given o
   CHECK(cli::longest_first({2.0, 2.0, 2.0}) == std::vector<std::size_t>{0, 1, 2});
 }
 
-TEST_CASE("the batch's thread budget: jobs x (raster + encoder threads) within the cores",
+TEST_CASE("the batch's thread budget: one rasteriser of the cores, jobs x encoders within them",
           "[cli][batch][schedule]") {
   for (unsigned cores : {1u, 2u, 3u, 4u, 8u, 16u})
     for (unsigned workers : {1u, 2u, 3u, 4u, 8u}) {
       const cli::JobThreads t = cli::job_threads(cores, workers);
       INFO(cores << " cores, " << workers << " workers");
+      CHECK(t.raster == static_cast<int>(cores));
       CHECK(t.encoder >= 1);
-      CHECK(t.raster >= 0);
-      if (workers <= cores) CHECK(workers * static_cast<unsigned>(t.raster + t.encoder) <= cores);
+      if (workers <= cores) CHECK(workers * static_cast<unsigned>(t.encoder) <= cores);
     }
-  // Two jobs on two cores: each rasterises on its own thread and encodes on one more.
-  CHECK(cli::job_threads(2, 2).raster == 0);
+  // Two jobs on two cores: one encoder each; one job keeps both cores for its encoders.
   CHECK(cli::job_threads(2, 2).encoder == 1);
-  CHECK(cli::job_threads(2, 1).raster == 1);
-  CHECK(cli::job_threads(8, 2).raster + cli::job_threads(8, 2).encoder == 4);
+  CHECK(cli::job_threads(2, 1).encoder == 2);
+  CHECK(cli::job_threads(8, 3).encoder == 2);
+  CHECK(cli::job_threads(0, 2).raster == 1);
 }
 
 TEST_CASE(
