@@ -26,6 +26,7 @@
 #include "engine/io/statelog_file.hpp"
 #include "engine/io/work_limits.hpp"
 #include "exit_codes.hpp"
+#include "merge_command.hpp"
 #include "products.hpp"
 #include "report/batch.hpp"
 #include "run_command.hpp"
@@ -654,6 +655,7 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   const auto [sweep, sweep_command] = add_sweep(app);
   std::vector<Dispatch> all = subcommands;
   all.push_back({sweep, sweep_command});
+  all.push_back(std::apply([](auto* m, auto c) { return Dispatch{m, c}; }, add_merge(app)));
   return [all]() -> int {
     install_interrupt_handlers();
     for (const Dispatch& d : all)

@@ -18,6 +18,7 @@
 #include "engine/io/input_file.hpp"
 #include "engine/io/output_folder.hpp"
 #include "engine/io/sweep.hpp"
+#include "merge_command.hpp"
 #include "report/sha256.hpp"
 #include "run_command.hpp"
 #include "sweep_shard.hpp"
@@ -181,6 +182,17 @@ ShardResult run_shard(const io::Sweep& w, const SweepArgs& a, const Shard& s, co
   return res;
 }
 
+/// What re-expands the sweep away from its files (skelarm merge): the input texts and names.
+Json expansion_json(const SweepArgs& a) {
+  Json e{{"source_name", a.scenario},
+         {"scenario_text", io::read_input_text(a.scenario, io::kMaxTextInputBytes, "scenario")},
+         {"sweep_source_name", a.sweep_file},
+         {"sweep_text", nullptr}};
+  if (!a.sweep_file.empty())
+    e["sweep_text"] = io::read_input_text(a.sweep_file, io::kMaxTextInputBytes, "sweep");
+  return e;
+}
+
 void write_manifest(const io::Sweep& w, const SweepArgs& a, const Shard& s, const fs::path& out,
                     const ShardResult& res) {
   Json doc = header_json(w, a, s);
@@ -194,6 +206,7 @@ void write_manifest(const io::Sweep& w, const SweepArgs& a, const Shard& s, cons
     runs.push_back(std::move(r));
   }
   doc["runs"] = std::move(runs);
+  doc["expansion"] = expansion_json(a);
   const std::string name =
       "shard-" + std::to_string(s.index) + "-of-" + std::to_string(s.count) + ".json";
   io::write_file_atomically(out / name, doc.dump(1) + "\n", name);
@@ -214,6 +227,8 @@ int sweep_command(const SweepArgs& a) {
   // A signal keeps the runs that landed and writes no manifest (the shard is to be rerun).
   if (res.interrupted) throw_if_interrupted();
   write_manifest(w, a, s, claimed, res);
+  // The whole sweep in one folder: its products too, written as a merge writes them.
+  if (s.count == 1) merge_shards({claimed}, claimed, {.allow_missing = true, .quiet = true});
   int code = 0;
   for (std::size_t k = 0; k < res.runs.size(); ++k) {
     if (!res.errors[k].empty())

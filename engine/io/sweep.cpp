@@ -193,16 +193,29 @@ void Sweep::check_extremes() const {
 }
 
 Sweep Sweep::load(const fs::path& scenario_file, const std::optional<fs::path>& sweep_file) {
-  Sweep w;
-  w.source_name_ = scenario_file.string();
-  w.base_dir_ = scenario_file.parent_path().empty() ? fs::path(".") : scenario_file.parent_path();
-  const std::string text = read_input_text(scenario_file, kMaxTextInputBytes, "scenario");
-  const std::optional<SourceLocation> own = sweep_table_location(text, w.source_name_);
+  Texts t{.scenario = read_input_text(scenario_file, kMaxTextInputBytes, "scenario"),
+          .source_name = scenario_file.string(),
+          .sweep = std::nullopt,
+          .sweep_source_name = {},
+          .base_dir =
+              scenario_file.parent_path().empty() ? fs::path(".") : scenario_file.parent_path()};
   if (sweep_file) {
+    t.sweep = read_input_text(*sweep_file, kMaxTextInputBytes, "sweep");
+    t.sweep_source_name = sweep_file->string();
+  }
+  return from_texts(t);
+}
+
+Sweep Sweep::from_texts(const Texts& t) {
+  Sweep w;
+  w.source_name_ = t.source_name;
+  w.base_dir_ = t.base_dir;
+  const std::string& text = t.scenario;
+  const std::optional<SourceLocation> own = sweep_table_location(text, w.source_name_);
+  if (t.sweep) {
     if (own) own->fail("the scenario has its own [sweep] and --sweep names another; give one");
-    const std::string name = sweep_file->string();
-    w.spec_ = parse_sweep_table(read_input_text(*sweep_file, kMaxTextInputBytes, "sweep"), name);
-    check_only_sweep(read_input_text(*sweep_file, kMaxTextInputBytes, "sweep"), name);
+    w.spec_ = parse_sweep_table(*t.sweep, t.sweep_source_name);
+    check_only_sweep(*t.sweep, t.sweep_source_name);
     w.base_text_ = text;
   } else {
     if (!own)

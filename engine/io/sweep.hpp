@@ -87,6 +87,20 @@ class Sweep {
   static Sweep load(const std::filesystem::path& scenario_file,
                     const std::optional<std::filesystem::path>& sweep_file = std::nullopt);
 
+  /// The texts of a sweep (what a shard manifest carries): the scenario text named
+  /// `source_name`, and when the `[sweep]` came from a separate file, its text and name. Checks
+  /// as load() does; `base_dir` resolves task files (an empty one skips reading them, so that
+  /// a sweep can be re-expanded away from its input files).
+  struct Texts {
+    std::string scenario;              ///< the scenario file's text
+    std::string source_name;           ///< its name in messages
+    std::optional<std::string> sweep;  ///< the --sweep file's text, when one was given
+    std::string sweep_source_name;     ///< its name in messages
+    std::filesystem::path base_dir;    ///< where task files are found ("" = not read)
+  };
+  /// The sweep of `texts` (see Texts); throws a located InputError.
+  static Sweep from_texts(const Texts& texts);
+
   const SweepSpec& spec() const { return spec_; }
   /// The number of runs.
   std::size_t size() const { return size_; }
