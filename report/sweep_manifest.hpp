@@ -38,7 +38,7 @@ struct ShardManifest {
 /// The shard manifests directly in `dir` (shard-I-of-N.json), sorted by name.
 std::vector<std::filesystem::path> find_shard_manifests(const std::filesystem::path& dir);
 
-/// Read one manifest; throws io::InputError ("FILE:0:0: key: reason") when it is not one.
+/// Read one manifest; throws io::InputError ("FILE: key: reason") when it is not one.
 ShardManifest read_shard_manifest(const std::filesystem::path& file);
 
 /// Throws io::InputError naming both files unless every manifest has the first one's sweep_id
