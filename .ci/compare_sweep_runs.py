@@ -1,5 +1,6 @@
-"""Compare two folders of sweep runs: same run folders (COUNT of them), every metric equal except creation and
-wall times, every log array equal bit for bit. Usage: compare_sweep_runs.py WHOLE SHARDED COUNT"""
+"""Compare two folders of sweep runs: the merged summary.json byte for byte (it holds no wall or creation times),
+same run folders (COUNT of them), every metric equal except creation and wall times, every log array equal bit
+for bit. Usage: compare_sweep_runs.py WHOLE SHARDED COUNT"""
 import json
 import pathlib
 import sys
@@ -19,7 +20,20 @@ def runs(folder):
     return sorted(p.name for p in pathlib.Path(folder).iterdir() if (p / "run.sklog.npz").exists())
 
 
+def compare_summaries(whole, sharded, count):
+    a = (pathlib.Path(whole) / "summary.json").read_bytes()
+    b = (pathlib.Path(sharded) / "summary.json").read_bytes()
+    if a != b:
+        lines = zip(a.decode().splitlines(), b.decode().splitlines())
+        first = next((i for i, (x, y) in enumerate(lines) if x != y), None)
+        sys.exit(f"summary.json differs (first at line {first + 1 if first is not None else 'end'})")
+    doc = json.loads(a)
+    if doc["runs_total"] != count or len(doc["runs"]) != count or doc["counts"]["missing"] != 0:
+        sys.exit(f"summary.json: {len(doc['runs'])} of {doc['runs_total']} runs, expected {count}")
+
+
 def main(whole, sharded, count):
+    compare_summaries(whole, sharded, count)
     a, b = runs(whole), runs(sharded)
     if len(a) != count or a != b:
         sys.exit(f"run folders differ: {len(a)} unsharded, {len(b)} sharded, expected {count}")
@@ -36,7 +50,7 @@ def main(whole, sharded, count):
             x, y = la[member], lb[member]
             if x.dtype.kind == "f" and not numpy.array_equal(x, y):
                 sys.exit(f"{name}: {member} differs")
-    print(f"{len(a)} runs: metrics and log arrays equal")
+    print(f"{len(a)} runs: summary.json byte-identical, metrics and log arrays equal")
 
 
 main(sys.argv[1], sys.argv[2], int(sys.argv[3]))

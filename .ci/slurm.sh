@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# CI stage: a real Slurm on localhost runs a sweep as a job array, and the shards' runs must equal
-# the same sweep run unsharded on this machine (every metric except wall times, every log
-# channel bit for bit). Usage: bash .ci/slurm.sh BUILD_DIR   (as root; slurm-wlm and munge
+# CI stage: a real Slurm on localhost runs a sweep as a job array and a dependent job merges the
+# shards (skelarm merge); the merged summary.json must equal the unsharded sweep's byte for byte,
+# and the shards' runs the unsharded ones (every metric except wall times, every log channel bit
+# for bit). Usage: bash .ci/slurm.sh BUILD_DIR   (as root; slurm-wlm and munge
 # installed). The daemons are stopped at the end whatever happened.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -64,7 +65,7 @@ for _ in $(seq 1 30); do
 done
 sinfo
 
-echo "-- a 40-run sweep: 4 array tasks, then a dependent check job"
+echo "-- a 40-run sweep: 4 array tasks, then a dependent merge job"
 sweep="$work/gains.toml"
 cp scenarios/reach.toml "$sweep"
 cat >> "$sweep" <<'EOF'
@@ -77,12 +78,12 @@ EOF
 "$skelarm" sweep "$sweep" --list | wc -l | grep -qx 40
 array=$(sbatch --parsable --array=0-3 --chdir="$work" -o "$work/log/shard-%a.out" \
   --wrap "'$skelarm' sweep '$sweep' --no-render --quiet --jobs 1 --out '$work/sharded'; test \$? -le 1")
-check=$(sbatch --parsable --dependency=afterok:"$array" --chdir="$work" -o "$work/log/check.out" \
-  --wrap "ls '$work'/sharded/shard-*-of-4.json > '$work/shards.txt'")
+check=$(sbatch --parsable --dependency=afterok:"$array" --chdir="$work" -o "$work/log/merge.out" \
+  --wrap "'$skelarm' merge '$work/sharded' --out '$work/sharded'; echo \$? > '$work/merged.txt'")
 "$skelarm" sweep "$sweep" --no-render --quiet --out "$work/whole" || [ $? -le 1 ]
 
 deadline=$((SECONDS + 150))
-until [ -f "$work/shards.txt" ]; do
+until [ -f "$work/merged.txt" ]; do
   if [ $SECONDS -gt $deadline ]; then
     echo "slurm: jobs did not finish within 150 s" >&2
     squeue; cat "$work"/log/*.out "$work/log/slurmctld.log" | tail -50 >&2
@@ -90,12 +91,13 @@ until [ -f "$work/shards.txt" ]; do
   fi
   if ! squeue -h -j "$check" 2>/dev/null | grep -q .; then
     sleep 1
-    [ -f "$work/shards.txt" ] || { echo "slurm: the check job ended without running (a shard failed?)" >&2; cat "$work"/log/*.out >&2; exit 1; }
+    [ -f "$work/merged.txt" ] || { echo "slurm: the merge job ended without running (a shard failed?)" >&2; cat "$work"/log/*.out >&2; exit 1; }
   fi
   sleep 1
 done
-[ "$(wc -l < "$work/shards.txt")" = 4 ]
+[ "$(ls "$work"/sharded/shard-*-of-4.json | wc -l)" = 4 ]
+[ "$(cat "$work/merged.txt")" -le 1 ] || { echo "slurm: merge failed" >&2; cat "$work/log/merge.out" >&2; exit 1; }
 
-echo "-- sharded runs equal the unsharded ones"
+echo "-- the merged summary equals the unsharded sweep's; sharded runs equal the unsharded ones"
 /usr/bin/python3 .ci/compare_sweep_runs.py "$work/whole" "$work/sharded" 40
 echo "slurm stage: ok"
