@@ -110,17 +110,26 @@ std::string line_plot(const std::string& metric, const Json& bound, const std::s
   std::string legend;
   for (auto& [group, points] : lines) {
     std::sort(points.begin(), points.end());
-    std::string pts;
-    for (const auto& [x, y] : points)
-      pts += num(f.x(x)) + "," + num(f.y(y)) + " ";
     const char* c = colours[k++ % 6];
+    // Every run as a dot; the line joins the median at each x (over any further axes).
+    std::string pts;
+    for (std::size_t i = 0; i < points.size();) {
+      std::vector<double> at_x;
+      const double x = points[i].first;
+      for (; i < points.size() && points[i].first == x; ++i) {
+        at_x.push_back(points[i].second);
+        out += "<circle cx=\"" + num(f.x(x)) + "\" cy=\"" + num(f.y(points[i].second)) +
+               "\" r=\"2\" fill=\"" + c + "\"/>";
+      }
+      pts += num(f.x(x)) + "," + num(f.y(quantile(at_x, 0.5))) + " ";
+    }
     out += "<polyline fill=\"none\" stroke=\"" + std::string(c) + "\" points=\"" + pts + "\"/>";
     if (!group.empty()) legend += (legend.empty() ? "" : ", ") + group_key + " = " + group;
   }
   if (bound.is_number()) out += hline(f, bound.get<double>(), "#d62728");
   return out + svg_close(metric + " against " + x_key +
                          (legend.empty() ? "" : " (lines: " + legend + ")") +
-                         "; dashed red: the threshold");
+                         "; dots: runs, lines: medians; dashed red: the threshold");
 }
 
 /// The distribution of a metric: a 20-bin histogram with the 5/50/95 % quantiles.
@@ -199,6 +208,7 @@ std::string SweepSummary::summary_md() const {
     std::string why = rows_[r].diverged ? "diverged; " : "";
     for (const Failure& f : failures_of_[r])
       why += f.metric + " = " + f.value + " (bound " + f.op + " " + f.bound + "); ";
+    if (why.ends_with("; ")) why.resize(why.size() - 2);
     out += "| " + rows_[r].name + " | " + value_text_[r] + " | " + why + " |\n";
   }
   out +=
