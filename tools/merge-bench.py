@@ -1,6 +1,6 @@
 """Time `skelarm merge` over N synthetic run folders (default 10 000): a 100 x 100 gain grid on reach.toml, every
 run folder holding a copy of one real metrics.json, split into 4 shard manifests. Prints the median and spread of
-REPEAT merges. Usage: merge-bench.py SKELARM [N_SIDE=100] [REPEAT=5]"""
+REPEAT merges and the peak RSS of one (GNU time). Usage: merge-bench.py SKELARM [N_SIDE=100] [REPEAT=5]"""
 import json
 import pathlib
 import shutil
@@ -48,9 +48,12 @@ def main(skelarm, side=100, repeat=5):
             t0 = time.perf_counter()
             subprocess.run([skelarm, "merge", str(runs), "--out", str(work / "merged"), "--quiet"], check=True)
             times.append(time.perf_counter() - t0)
+        peak = subprocess.run(["/usr/bin/time", "-f", "%M", skelarm, "merge", str(runs), "--out", str(work / "merged"),
+                               "--quiet"], check=True, capture_output=True, text=True).stderr.split()[-1]
         size = (work / "merged" / "summary.json").stat().st_size
         print(f"merge of {n} run folders: median {statistics.median(times):.2f} s "
-              f"(min {min(times):.2f}, max {max(times):.2f}, {repeat} runs); summary.json {size / 1e6:.1f} MB")
+              f"(min {min(times):.2f}, max {max(times):.2f}, {repeat} runs); summary.json {size / 1e6:.1f} MB, "
+              f"peak RSS {int(peak) / 1024:.0f} MiB")
     finally:
         shutil.rmtree(work)
 
