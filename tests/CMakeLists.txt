@@ -40,7 +40,9 @@ endfunction()
 skelarm_test_suite(engine FOLDERS engine/model engine/plan engine/control engine/sim support LIBS skelarm::engine)
 # Orocos KDL (liborocos-kdl-dev), when present, for the IK comparison in ik_kdl_test.cpp.
 find_package(orocos_kdl QUIET)
-if(orocos_kdl_FOUND AND TARGET skelarm_engine_tests)
+# Not in sanitizer builds: Debian's liborocos-kdl was built against Eigen without them, and its
+# solver frees under ASan what our inlined Eigen allocated (the Release stage runs the comparison).
+if(orocos_kdl_FOUND AND TARGET skelarm_engine_tests AND NOT SKELARM_SANITIZE)
   target_include_directories(skelarm_engine_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(skelarm_engine_tests PRIVATE ${orocos_kdl_LIBRARIES})
   target_compile_definitions(skelarm_engine_tests PRIVATE SKELARM_HAVE_KDL)

@@ -4,6 +4,8 @@
 // is catalogued.
 #include "report/metric_catalogue.hpp"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -38,7 +40,9 @@ json metrics_json_of_run(const std::string& name, const Scenario& s) {
   ControlledRun run =
       simulate_controlled(built.plant, built.initial, *built.controller, built.options);
   run.log.extra["run"] = io::to_meta(io::run_record(built, run));
-  const fs::path dir = fs::temp_directory_path() / ("skelarm_catalogue_" + name);
+  // Per process: ctest runs the cases that share a name here in parallel processes.
+  const fs::path dir =
+      fs::temp_directory_path() / ("skelarm_catalogue_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const report::RunFacts facts = report::run_facts(s, built, run.log);

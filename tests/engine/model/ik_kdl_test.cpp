@@ -54,6 +54,8 @@ bool kdl_reaches(const test::IkStopCase& k, double tolerance) {
 
 }  // namespace
 
+// Sanitizer builds do not link KDL (tests/CMakeLists.txt), and have no such test case.
+#ifndef __SANITIZE_ADDRESS__
 TEST_CASE("IK beside KDL's ChainIkSolverPos_LMA on the stop cases", "[ik][kdl]") {
 #ifndef SKELARM_HAVE_KDL
   SKELARM_SKIP("Orocos KDL (liborocos-kdl-dev) was not found when configuring");
@@ -73,5 +75,6 @@ TEST_CASE("IK beside KDL's ChainIkSolverPos_LMA on the stop cases", "[ik][kdl]")
   REQUIRE(skelarm_successes == static_cast<int>(cases.size()));
 #endif
 }
+#endif  // __SANITIZE_ADDRESS__
 
 }  // namespace skelarm
