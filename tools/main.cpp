@@ -10,15 +10,18 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cli_values.hpp"
 #include "commands.hpp"
+#include "did_you_mean.hpp"
 #include "engine/io/printable.hpp"
 #include "engine/io/robot_file.hpp"
 #include "engine/io/statelog_file.hpp"
@@ -130,12 +133,13 @@ void describe_program(CLI::App& app) {
   app.footer(
       "Examples:\n"
       "  skelarm run scenarios/reach.toml --out out/reach\n"
-      "  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml --out "
-      "out/cmp\n"
+      "  skelarm batch scenarios/reach.toml --controller "
+      "scenarios/controllers/computed_torque.toml "
+      "--controller scenarios/controllers/mpc.toml --out out/cmp\n"
       "  skelarm render out/reach/run.sklog.npz --fps 500 --video out/reach/reach.mp4\n"
       "  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'\n"
-      "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
-      "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n" +
+      "  skelarm inspect scenarios/reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
+      "  skelarm ik scenarios/reach.toml --target=0.55,1.21 --method=lm\n" +
       std::string(exit_code_help()));
 }
 
@@ -159,7 +163,8 @@ CLI::App* add_inspect(CLI::App& app, InspectArgs& ia) {
       ->type_name("GX,GY");
   inspect->footer(
       "Example:\n"
-      "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2 --tau=1,0 --gravity=0,-9.81\n"
+      "  skelarm inspect scenarios/reach.toml --q=0.6,1.0 --dq=0.1,-0.2 --tau=1,0 "
+      "--gravity=0,-9.81\n"
       "Negative values: --q=-0.1,0.2 (or --q -0.1,0.2).");
   return inspect;
 }
@@ -187,13 +192,48 @@ CLI::App* add_ik(CLI::App& app, IkArgs& ka) {
       "fails at a joint limit, retry from the wrapped, mirrored-elbow and mid-range seeds)");
   ik->footer(
       "Example:\n"
-      "  skelarm ik reach.toml --target=0.55,1.21 --q0=0.6,1.0 --method=lm_sugihara\n"
+      "  skelarm ik scenarios/reach.toml --target=0.55,1.21 --q0=0.6,1.0 --method=lm_sugihara\n"
       "Exit code 1 when the solve did not succeed (the JSON is printed either way).");
   return ik;
 }
 
-/// app.parse; a parse error becomes a UsageError pointing at the subcommand's help. Returns
-/// the exit code of --help / --version, or nullopt to go on.
+/// The long option names `sub` takes, with their dashes.
+std::vector<std::string> option_names(const CLI::App& sub) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options())
+    for (const std::string& n : o->get_lnames())
+      names.push_back("--" + n);
+  return names;
+}
+
+/// The subcommands' names.
+std::vector<std::string> command_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({}))
+    names.push_back(sub->get_name());
+  return names;
+}
+
+/// For an unexpected argument: " (did you mean …?)" naming the nearest option of the command
+/// parsed, or the nearest command when none was; "" when nothing is near.
+std::string suggestion(const CLI::App& app, const CLI::App* chosen, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.rfind("--", 0) == 0) {
+      const std::string name = word.substr(0, word.find('='));
+      const std::vector<std::string> known = option_names(chosen ? *chosen : app);
+      if (std::find(known.begin(), known.end(), name) == known.end())
+        return did_you_mean(name, known);
+    } else if (!chosen && !word.empty() && word[0] != '-') {
+      return did_you_mean(word, command_names(app));
+    }
+  }
+  return {};
+}
+
+/// app.parse; a parse error becomes a UsageError pointing at the subcommand's help (with a
+/// "did you mean" for a mistyped option or command). Returns the exit code of --help /
+/// --version, or nullopt to go on.
 std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
@@ -201,18 +241,52 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
     std::string help = "skelarm --help";
+    const CLI::App* chosen = nullptr;
     for (const CLI::App* sub : app.get_subcommands())
-      if (sub->parsed()) help = "skelarm " + sub->get_name() + " --help";
-    throw UsageError(one_line(e.what()) + " (see '" + help + "')");
+      if (sub->parsed()) {
+        help = "skelarm " + sub->get_name() + " --help";
+        chosen = sub;
+      }
+    const std::string hint =
+        dynamic_cast<const CLI::ExtrasError*>(&e) ? suggestion(app, chosen, argc, argv) : "";
+    throw UsageError(one_line(e.what()) + hint + " (see '" + help + "')");
   }
   return std::nullopt;
 }
 
+/// `skelarm help [COMMAND]`: the program's help, or one command's (as COMMAND --help).
+struct HelpArgs {
+  std::string command;
+};
+
+CLI::App* add_help(CLI::App& app, HelpArgs& ha) {
+  CLI::App* help = app.add_subcommand("help", "Show the help of skelarm, or of one command");
+  help->add_option("COMMAND", ha.command, "the command whose help to show")->type_name("COMMAND");
+  return help;
+}
+
+int help_command(const CLI::App& app, const HelpArgs& ha) {
+  if (ha.command.empty()) {
+    // app.help() would show the help of the command parsed (this one): format the program's.
+    std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
+    return kExitOk;
+  }
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (sub->get_name() == ha.command) {
+      std::cout << sub->help(app.get_name());
+      return kExitOk;
+    }
+  throw UsageError("help: there is no command '" + ha.command + "'" +
+                   did_you_mean(ha.command, command_names(app)) + " (see 'skelarm --help')");
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
-      "skelarm: planar N-link robot-arm simulator. Units are SI and radians on the command "
-      "line; degrees only in TOML files.\nWith no arguments, runs the built-in default scenario "
-      "(scenarios/reach.toml) into ./out/reach/.",
+      "skelarm: planar N-link robot-arm simulator. Units are SI. Angles are in degrees in "
+      "scenario files and for run's --pose; in radians for inspect's --q, --dq, --ddq and ik's "
+      "--q0 (as in their JSON output).\nWith no arguments, runs the built-in default scenario "
+      "(scenarios/reach.toml) into ./out/reach/. 'skelarm help COMMAND' shows a command's "
+      "options.",
       "skelarm"};
   describe_program(app);
   // Registered in the order --help lists them.
@@ -221,7 +295,11 @@ int run(int argc, char** argv) {
   const std::function<int()> run_chosen = add_run_subcommands(app);
   IkArgs ka;
   CLI::App* ik = add_ik(app, ka);
+  HelpArgs ha;
+  CLI::App* help = add_help(app, ha);
   if (const std::optional<int> code = parse(app, argc, argv)) return *code;
+
+  if (help->parsed()) return help_command(app, ha);
 
   if (inspect->parsed()) return inspect_command(ia, *inspect);
   if (ik->parsed()) return ik_command(ka, *ik);

@@ -260,7 +260,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   staging.commit();
 
   std::ostringstream os;
-  os << loaded.scenario.name << ": " << log.frames() << " frames";
+  os << loaded.scenario.name << ": " << log.frames() << " log samples";
   if (const int tip = log.find("tip"); tip >= 0 && log.frames() > 0) {
     if (const auto target = active_target(loaded.scenario)) {
       const double err = (Eigen::Vector2d(log.at(tip, log.frames() - 1)) - target->pos).norm();

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "batch_schedule.hpp"
+#include "cli_validators.hpp"
 #include "cli_values.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
@@ -135,7 +136,7 @@ const CLI::Validator kFramesPerSecond(
         return "expected a positive finite number of frames per second, got \"" + text + "\"";
       return {};
     },
-    "N");
+    "");
 
 std::vector<double> parse_pose(const std::string& text) {
   std::vector<double> v;
@@ -490,11 +491,11 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
     sub->add_option("--max-frames", a.limits.max_frames,
                     "refuse a run planning more animation frames (default 100000)")
         ->type_name("N")
-        ->check(CLI::PositiveNumber);
+        ->check(untagged(CLI::PositiveNumber));
     sub->add_option("--max-ghosts", a.limits.max_ghosts,
                     "refuse a [render].ghosts above this (default 1000)")
         ->type_name("N")
-        ->check(CLI::NonNegativeNumber);
+        ->check(untagged(CLI::NonNegativeNumber));
     sub->add_option("--size", a.size, "frame size in pixels (overrides [render].size)")
         ->type_name("WxH");
     sub->add_option("--backend", a.backend, "off-screen GL: auto (default), osmesa or egl")
@@ -515,11 +516,11 @@ void add_step_limit(CLI::App* sub, ProductArgs& a) {
                   "refuse a run of more simulation steps, task.duration / simulator.dt (default "
                   "100000000)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
   sub->add_option("--max-log-gib", a.limits.max_log_gib,
                   "refuse a run whose log would need more memory, GiB (default 4)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
 }
 
 void add_run_options(CLI::App* sub, RunArgs& a) {
@@ -605,9 +606,9 @@ Dispatch add_export(CLI::App& app) {
       ->check(CLI::IsMember({"csv", "json", "sklog"}));
   exp->add_option("-o,--output", ex->file, "file to write (default: standard output)")
       ->type_name("FILE");
-  exp->add_option("--stride", ex->stride, "keep every N-th frame (and the last)")
+  exp->add_option("--stride", ex->stride, "keep every N-th log sample (and the last)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
   exp->add_option("--channels", ex->channels, "keep only these channels")->type_name("A,B,...");
   exp->footer(
       "Examples:\n  skelarm export out/reach/run.sklog.npz --format csv -o reach.csv\n"
@@ -627,16 +628,18 @@ Dispatch add_batch(CLI::App& app) {
       ->type_name("DIR");
   batch->add_option("--jobs", ba->jobs, "parallel runs (default: one per core)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
   batch
       ->add_option("--controller", ba->controllers,
                    "controller files; each scenario runs once with each (repeatable)")
       ->type_name("FILE");
   batch->add_flag("--quiet", ba->quiet, "only failures on stderr");
   add_product_options(batch, ba->products, true, true);
+  batch->get_option("--video")->group("");  // refused with a reason: one video per run
   add_step_limit(batch, ba->products);
   batch->footer(
-      "Example:\n  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml "
+      "Example:\n  skelarm batch scenarios/reach.toml --controller "
+      "scenarios/controllers/computed_torque.toml --controller scenarios/controllers/mpc.toml "
       "--jobs 2 --out out/compare");
   return {batch, [ba] { return batch_command(*ba); }};
 }

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_validators.hpp"
 #include "cli_values.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_file.hpp"
@@ -260,13 +261,13 @@ std::pair<CLI::App*, std::function<int()>> add_sweep(CLI::App& app) {
       ->type_name("I/N");
   sub->add_option("--shards", sa->shards, "the shard count under JOB_COMPLETION_INDEX (Kubernetes)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
   sub->add_option("--out", sa->out,
                   "parent folder: one subfolder per run (default out/<name>-sweep)")
       ->type_name("DIR");
   sub->add_option("--jobs", sa->jobs, "parallel runs (default: one per core)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(untagged(CLI::PositiveNumber));
   sub->add_flag("--no-render", sa->no_render, "skip the pictures of each run");
   sub->add_flag("--quiet", sa->quiet, "only failures on stderr");
   sub->footer(

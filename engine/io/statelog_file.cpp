@@ -512,7 +512,7 @@ std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log) {
       throw std::invalid_argument("write_state_log: channel '" + info.name + "' has " +
                                   std::to_string(log.raw(index).size()) + " values, expected " +
                                   std::to_string(frames * width) + " (" + std::to_string(frames) +
-                                  " frames x " + std::to_string(width) + ")");
+                                  " samples x " + std::to_string(width) + ")");
     const std::vector<std::size_t> shape =
         info.width == 0 ? std::vector{frames} : std::vector{frames, width};
     members.push_back({info.name + kSuffix, encode_npy(log.raw(index), shape)});
@@ -710,7 +710,7 @@ int channel_width(const NpyArray& a, const Member& member, const std::string& na
   if (a.shape[0] != frames)
     throw LogFormatError(name, member.name,
                          std::to_string(a.shape[0]) + " rows but " + time_name + " has " +
-                             std::to_string(frames) + " frames");
+                             std::to_string(frames) + " samples");
   return width;
 }
 

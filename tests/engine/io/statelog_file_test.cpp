@@ -631,7 +631,7 @@ TEST_CASE("statelog_file: malformed archives are rejected with a message", "[io]
   SECTION("time and channel lengths differ") {
     const Bytes q = skelarm::io::encode_npy(std::vector<double>(4), std::vector<std::size_t>{2, 2});
     CHECK_THAT(read_error(replaced(members, "q.npy", q)),
-               Equals(p + "q.npy: 2 rows but time.npy has 3 frames"));
+               Equals(p + "q.npy: 2 rows but time.npy has 3 samples"));
     const Bytes time2d =
         skelarm::io::encode_npy(std::vector<double>(3), std::vector<std::size_t>{3, 1});
     CHECK_THAT(read_error(replaced(members, "time.npy", time2d)),
