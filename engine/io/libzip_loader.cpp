@@ -59,6 +59,7 @@ SKELARM_LIBZIP_FORWARD(zip_t*, zip_open_from_source, (zip_source_t* a, int b, zi
 SKELARM_LIBZIP_FORWARD(int, zip_register_cancel_callback_with_state, (zip_t* a, zip_cancel_callback b, void (*c)(void*), void* d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(int, zip_set_file_compression, (zip_t* a, zip_uint64_t b, zip_int32_t c, zip_uint32_t d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer, (zip_t* a, const void* b, zip_uint64_t c, int d), (a, b, c, d))
+SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer_fragment, (zip_t* a, const zip_buffer_fragment_t* b, zip_uint64_t c, int d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer_create, (const void* a, zip_uint64_t b, int c, zip_error_t* d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(int, zip_source_close, (zip_source_t* a), (a))
 SKELARM_LIBZIP_FORWARD(zip_error_t*, zip_source_error, (zip_source_t* a), (a))

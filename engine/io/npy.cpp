@@ -230,14 +230,19 @@ std::string shape_to_string(std::span<const std::size_t> shape) {
   return s + ')';
 }
 
+std::vector<std::uint8_t> npy_float64_header(std::span<const std::size_t> shape,
+                                             std::size_t count) {
+  const auto needed = element_count(shape);
+  if (!needed || *needed != count)
+    throw std::invalid_argument("encode_npy: shape " + shape_to_string(shape) + " needs " +
+                                (needed ? std::to_string(*needed) : std::string("too many")) +
+                                " values, got " + std::to_string(count));
+  return encode_with_header(kFloat64, shape, count * 8);
+}
+
 std::vector<std::uint8_t> encode_npy(std::span<const double> data,
                                      std::span<const std::size_t> shape) {
-  const auto count = element_count(shape);
-  if (!count || *count != data.size())
-    throw std::invalid_argument("encode_npy: shape " + shape_to_string(shape) + " needs " +
-                                (count ? std::to_string(*count) : std::string("too many")) +
-                                " values, got " + std::to_string(data.size()));
-  std::vector<std::uint8_t> out = encode_with_header(kFloat64, shape, data.size() * 8);
+  std::vector<std::uint8_t> out = npy_float64_header(shape, data.size());
   for (const double v : data)
     append_le(out, std::bit_cast<std::uint64_t>(v), 8);
   return out;

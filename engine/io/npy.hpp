@@ -58,6 +58,10 @@ std::string shape_to_string(std::span<const std::size_t> shape);
 /// Throws std::invalid_argument when data.size() is not the product of the shape.
 std::vector<std::uint8_t> encode_npy(std::span<const double> data,
                                      std::span<const std::size_t> shape);
+/// The bytes encode_npy writes before the data of `count` doubles of `shape` (magic, version
+/// and padded header dict): followed by the doubles' little-endian bytes, an NPY member
+/// without copying the data. Throws std::invalid_argument as encode_npy.
+std::vector<std::uint8_t> npy_float64_header(std::span<const std::size_t> shape, std::size_t count);
 /// NPY 1.0 bytes of a 0-d unicode string ('<U<n>', n UTF-32LE code points) holding `utf8`.
 /// Throws std::invalid_argument when `utf8` is not valid UTF-8.
 std::vector<std::uint8_t> encode_npy_string(std::string_view utf8);

@@ -7,7 +7,9 @@
 #include <zip.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -22,6 +24,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -102,7 +105,28 @@ int write_cancelled(zip_t*, void*) {
   return check != nullptr && check() ? 1 : 0;
 }
 
-std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
+/// A member to write: `head` then `body`, which the caller keeps alive until the archive is
+/// built (the log's own arrays: the data is not copied).
+struct MemberSource {
+  std::string name;
+  std::vector<std::uint8_t> head;
+  std::span<const std::uint8_t> body{};
+};
+
+/// A libzip source of `m`'s head and body, read in place.
+zip_source_t* member_source(zip_t* archive, const MemberSource& m) {
+  // libzip only reads the fragments (freep = 0): the casts drop a const it does not need.
+  std::array<zip_buffer_fragment_t, 2> parts{};
+  std::size_t n = 0;
+  if (!m.head.empty())
+    parts[n++] = {.data = const_cast<zip_uint8_t*>(m.head.data()), .length = m.head.size()};
+  if (!m.body.empty())
+    parts[n++] = {.data = const_cast<zip_uint8_t*>(m.body.data()), .length = m.body.size()};
+  if (n == 0) return zip_source_buffer(archive, nullptr, 0, 0);
+  return zip_source_buffer_fragment(archive, parts.data(), n, 0);
+}
+
+std::vector<std::uint8_t> zip_members(std::span<const MemberSource> members) {
   zip_error_t err;
   zip_error_init(&err);
   std::unique_ptr<zip_source_t, ZipSourceFree> buffer(
@@ -117,8 +141,8 @@ std::vector<std::uint8_t> zip_members(std::span<const Member> members) {
   if (zip_register_cancel_callback_with_state(raw, &write_cancelled, nullptr, nullptr) != 0)
     zip_write_failure(zip_strerror(raw));
 
-  for (const Member& m : members) {
-    zip_source_t* data = zip_source_buffer(raw, m.bytes.data(), m.bytes.size(), 0);
+  for (const MemberSource& m : members) {
+    zip_source_t* data = member_source(raw, m);
     if (!data) zip_write_failure(zip_strerror(raw));
     const zip_int64_t index = zip_file_add(raw, m.name.c_str(), data, ZIP_FL_ENC_UTF_8);
     if (index < 0) {
@@ -453,7 +477,10 @@ ArmModel read_skeleton(const MetaReader& r, const Table& skeleton, const Eigen::
 }  // namespace
 
 std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members) {
-  return zip_members(members);
+  std::vector<MemberSource> sources;
+  for (const NpzMember& m : members)
+    sources.push_back({.name = m.name, .head = {}, .body = m.bytes});
+  return zip_members(sources);
 }
 
 std::vector<NpzMember> read_npz(std::span<const std::uint8_t> bytes, const std::string& name) {
@@ -494,32 +521,59 @@ MetaValue state_log_meta(const StateLog& log, const std::string& created_at) {
   return root;
 }
 
+namespace {
+
+/// The NPY member NAME.npy of `data` with `shape`: the header, and the doubles in place (on a
+/// little-endian machine; elsewhere encoded into the head).
+MemberSource array_member(const std::string& name, std::span<const double> data,
+                          const std::vector<std::size_t>& shape) {
+  if constexpr (std::endian::native == std::endian::little) {
+    return {.name = name + kSuffix,
+            .head = npy_float64_header(shape, data.size()),
+            .body = data.empty() ? std::span<const std::uint8_t>()
+                                 : std::span(reinterpret_cast<const std::uint8_t*>(data.data()),
+                                             data.size_bytes())};
+  } else {
+    return {.name = name + kSuffix, .head = encode_npy(data, shape)};
+  }
+}
+
+/// Throws std::invalid_argument for a channel the writer cannot store.
+void check_writable(const StateLog& log, std::size_t c) {
+  const ChannelInfo& info = log.channels()[c];
+  try {
+    (void)utf8_to_utf32(info.name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("write_state_log: channel name is not UTF-8 (" +
+                                std::string(e.what()) + ")");
+  }
+  const std::size_t frames = log.frames();
+  const auto width = static_cast<std::size_t>(std::max(info.width, 1));
+  const std::size_t values = log.raw(static_cast<int>(c)).size();
+  if (values != frames * width)
+    throw std::invalid_argument("write_state_log: channel '" + info.name + "' has " +
+                                std::to_string(values) + " values, expected " +
+                                std::to_string(frames * width) + " (" + std::to_string(frames) +
+                                " samples x " + std::to_string(width) + ")");
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> write_state_log_bytes(const StateLog& log) {
   const std::size_t frames = log.frames();
-  std::vector<Member> members;
-  members.push_back({std::string(kTime) + kSuffix, encode_npy(log.time(), std::vector{frames})});
+  std::vector<MemberSource> members;
+  members.push_back(array_member(kTime, log.time(), {frames}));
   for (std::size_t c = 0; c < log.channels().size(); ++c) {
+    check_writable(log, c);
     const ChannelInfo& info = log.channels()[c];
-    const auto index = static_cast<int>(c);
-    try {
-      (void)utf8_to_utf32(info.name);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("write_state_log: channel name is not UTF-8 (" +
-                                  std::string(e.what()) + ")");
-    }
-    const auto width = static_cast<std::size_t>(std::max(info.width, 1));
-    if (log.raw(index).size() != frames * width)
-      throw std::invalid_argument("write_state_log: channel '" + info.name + "' has " +
-                                  std::to_string(log.raw(index).size()) + " values, expected " +
-                                  std::to_string(frames * width) + " (" + std::to_string(frames) +
-                                  " samples x " + std::to_string(width) + ")");
     const std::vector<std::size_t> shape =
-        info.width == 0 ? std::vector{frames} : std::vector{frames, width};
-    members.push_back({info.name + kSuffix, encode_npy(log.raw(index), shape)});
+        info.width == 0 ? std::vector{frames}
+                        : std::vector{frames, static_cast<std::size_t>(info.width)};
+    members.push_back(array_member(info.name, log.raw(static_cast<int>(c)), shape));
   }
   const std::string created_at = log.created_at.empty() ? utc_timestamp_now() : log.created_at;
-  members.push_back(
-      {kMetaMember, encode_npy_string(meta_to_toml(state_log_meta(log, created_at)))});
+  members.push_back({.name = kMetaMember,
+                     .head = encode_npy_string(meta_to_toml(state_log_meta(log, created_at)))});
   return zip_members(members);
 }
 
