@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "render/scene/path_plot.hpp"
 #include "render/scene/plot.hpp"
 #include "render/scene/run_plots.hpp"
+#include "render/scene/svg.hpp"
 
 extern char** environ;
 
@@ -73,6 +75,33 @@ fs::path hidden_temporary(const fs::path& file) {
   return file.parent_path() / name;
 }
 
+// ffmpeg's output options for `format` (the container named explicitly: the temporary file's
+// extension alone would make ffmpeg write a .png as a still image). `odd_size`: the frame has an
+// odd width or height, which yuv420p cannot hold, so it is padded by a pixel.
+std::vector<std::string> encoder_args(VideoFormat format, bool odd_size) {
+  std::vector<std::string> args;
+  const bool yuv = format == VideoFormat::mp4 || format == VideoFormat::webm;
+  if (yuv && odd_size) args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
+  switch (format) {
+    case VideoFormat::mp4:  // the index (moov) first, so a browser plays it while loading
+      args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart",
+                               "-f", "mp4"});
+      break;
+    case VideoFormat::webm:  // VP9 at constant quality, the encoder's fastest setting
+      args.insert(args.end(), {"-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf",
+                               "34", "-deadline", "realtime", "-cpu-used", "8", "-f", "webm"});
+      break;
+    case VideoFormat::gif:  // one palette for the whole clip, computed from its own frames
+      args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0",
+                               "-f", "gif"});
+      break;
+    case VideoFormat::apng:
+      args.insert(args.end(), {"-c:v", "apng", "-plays", "0", "-f", "apng"});
+      break;
+  }
+  return args;
+}
+
 class VideoPipe {
  public:
   // ffmpeg writes a hidden temporary file beside FILE (same extension, so the container is
@@ -92,10 +121,10 @@ class VideoPipe {
     std::vector<std::string> args{"ffmpeg",   "-y",    "-loglevel", "error", "-f", "rawvideo",
                                   "-pix_fmt", "rgb24", "-s",        size,    "-r", format_fps(fps),
                                   "-i",       "-"};
-    // yuv420p needs even sizes: pad odd ones by a pixel rather than fail.
-    if (width % 2 != 0 || height % 2 != 0)
-      args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
-    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", tmp_.string()});
+    const std::vector<std::string> encoder =
+        encoder_args(*video_format_of(file), width % 2 != 0 || height % 2 != 0);
+    args.insert(args.end(), encoder.begin(), encoder.end());
+    args.push_back(tmp_.string());
     std::vector<char*> argv;
     for (std::string& a : args)
       argv.push_back(a.data());
@@ -189,6 +218,23 @@ class VideoPipe {
   sigset_t old_mask_{};
 };
 
+// `text` written to `file` through a temporary file beside it, renamed into place, so a reader
+// never sees half a file.
+void write_svg_file(const std::string& text, const fs::path& file) {
+  fs::path tmp = file;
+  tmp += ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  const bool ok = f != nullptr && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const bool closed = f != nullptr && std::fclose(f) == 0;
+  std::error_code ec;
+  if (ok && closed) fs::rename(tmp, file, ec);
+  if (!ok || !closed || ec) {
+    const std::string why = ec ? ec.message() : std::string(std::strerror(errno));
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + file.string() + ": " + why);
+  }
+}
+
 std::string frame_name(std::size_t j, int digits) {
   char buf[64];
   // digits ≤ 20, the most a size_t needs
@@ -210,7 +256,9 @@ void remove_stale(const fs::path& out, bool frames, const std::vector<RunPlot>& 
     bool written = false;
     for (const RunPlot& p : plots)
       written = written || p.file == f;
-    if (!written) fs::remove(out / f, ec);
+    if (written) continue;
+    fs::remove(out / f, ec);
+    fs::remove(out / fs::path(f).replace_extension(".svg"), ec);
   }
 }
 
@@ -222,6 +270,8 @@ void check_request(const RenderInput& input, const RenderOptions& options) {
     throw std::invalid_argument("image size must be positive, got " +
                                 std::to_string(options.width) + "x" +
                                 std::to_string(options.height));
+  if (options.video && !video_format_of(*options.video))
+    throw std::invalid_argument(options.video->string() + ": " + kVideoFormatsText);
   // The video lands by a rename: it may replace a regular file, never a link, FIFO or device.
   struct stat st {};
   if (options.video && ::lstat(options.video->c_str(), &st) == 0 && !S_ISREG(st.st_mode))
@@ -299,10 +349,15 @@ class RunRenderer {
     }
   }
 
-  // A plot scene drawn and written to `rel`.
+  // A plot scene built once, drawn and written to `rel` (PNG) and beside it as SVG.
   void plot(const PlotSpec& spec, const fs::path& rel) {
     draw([&](Scene& scene) { scene = plot_scene(spec, metrics()); });
     submit(rel);
+    const auto t0 = Clock::now();
+    const fs::path svg = fs::path(rel).replace_extension(".svg");
+    write_svg_file(scene_svg(scene_, scene_.width, scene_.height), out_ / svg);
+    result_.files.push_back(svg);
+    result_.svg_seconds += seconds(t0, Clock::now());
   }
 
   // Wait for every file and fill in the timings.
@@ -331,6 +386,17 @@ class RunRenderer {
 };
 
 }  // namespace
+
+std::optional<VideoFormat> video_format_of(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".mp4") return VideoFormat::mp4;
+  if (ext == ".webm") return VideoFormat::webm;
+  if (ext == ".gif") return VideoFormat::gif;
+  if (ext == ".png" || ext == ".apng") return VideoFormat::apng;
+  return std::nullopt;
+}
 
 void limit_gl_threads(int threads) {
   if (std::getenv("LP_NUM_THREADS") != nullptr) return;

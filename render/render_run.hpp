@@ -22,7 +22,9 @@ struct RenderOptions : SceneOptions {
   Backend backend{Backend::automatic};  ///< off-screen GL implementation
   int threads{0};    ///< PNG encoder threads; 0 = all hardware threads (a batch sets its share)
   PngOptions png{};  ///< PNG encoder settings
-  std::optional<std::filesystem::path> video;  ///< also pipe frames to ffmpeg into this .mp4
+  /// Also pipe the frames to ffmpeg into this file (absolute, or relative to the working folder);
+  /// its extension picks the format (video_format_of). Works with `frames` false too.
+  std::optional<std::filesystem::path> video;
   /// Called after each frame (frame index, total); may throw to abort.
   std::function<void(long, long)> progress;
 };
@@ -35,8 +37,25 @@ struct RenderResult {
   double scene_seconds{0.0};                 ///< building scenes (CPU)
   CanvasTimings canvas;                      ///< draw / read-back
   double encode_seconds{0.0};                ///< PNG encode + write (summed over threads)
+  double svg_seconds{0.0};                   ///< writing path.svg and plots/*.svg
   double wall_seconds{0.0};                  ///< the whole render_run call
 };
+
+/// The animation formats --video writes, by the file's extension.
+enum class VideoFormat {
+  mp4,   ///< .mp4: H.264 (yuv420p), fast-start (the moov index before the media data)
+  webm,  ///< .webm: VP9 (yuv420p) at constant quality
+  gif,   ///< .gif: one palette made from the clip (ffmpeg palettegen + paletteuse)
+  apng,  ///< .png or .apng: animated PNG, looping
+};
+
+/// What --video accepts, for messages: "the video must end in .mp4, .webm, .gif or .png …".
+inline constexpr const char* kVideoFormatsText =
+    "the video must end in .mp4, .webm, .gif or .png (animated PNG; .apng too)";
+
+/// The format of a video file by its extension (case-insensitive); nullopt when --video does
+/// not write that kind of file.
+std::optional<VideoFormat> video_format_of(const std::filesystem::path& file);
 
 /// Make llvmpipe rasterise with `threads` threads of its own (0: on the drawing thread) in every
 /// GL context created afterwards, by setting LP_NUM_THREADS, unless the environment sets it
@@ -44,7 +63,9 @@ struct RenderResult {
 /// before the first canvas and before starting threads (it changes the environment).
 void limit_gl_threads(int threads);
 
-/// Render everything into `out` (frames/, path.png, plots/). Throws GlUnavailable when no GL
+/// Render everything into `out` (frames/, path.png and path.svg, plots/*.png and *.svg: each
+/// picture's scene is built once and written both ways). Throws std::invalid_argument before
+/// any work for a video of an unknown format, GlUnavailable when no GL
 /// context can be created, std::runtime_error when a file cannot be written or ffmpeg fails, or
 /// (before any work) when the video path holds something other than a regular file.
 RenderResult render_run(const RenderInput& input, const RenderOptions& options,

@@ -1,6 +1,7 @@
 #include "report/html.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <fstream>
@@ -185,13 +186,18 @@ std::string plot_caption(const std::string& stem) {
   return "Plot " + stem + ".";
 }
 
-/// plots/*.png in a fixed order: the known plots first as the pipeline lists them, then others
-/// by name.
+/// The plots of plots/ (a .png, a .svg or both per name), each as its .png path, in a fixed
+/// order: the known plots first as the pipeline lists them, then others by name.
 std::vector<fs::path> list_plots(const fs::path& run_dir) {
   std::vector<fs::path> files;
   std::error_code ec;
-  for (fs::directory_iterator it(run_dir / "plots", ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".png") files.push_back(it->path());
+  for (fs::directory_iterator it(run_dir / "plots", ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& f = it->path();
+    if (f.extension() == ".png") files.push_back(f);
+    // An SVG without its PNG is listed by the PNG name it would have.
+    if (f.extension() == ".svg" && !fs::exists(fs::path(f).replace_extension(".png"), ec))
+      files.push_back(fs::path(f).replace_extension(".png"));
+  }
   static const std::vector<std::string> known = {"joint_error", "endpoint_error", "torque",
                                                  "mpc_solve_time"};
   auto rank = [&](const fs::path& p) {
@@ -434,28 +440,129 @@ std::string unavailable_section(const Json& m) {
   return out + "</ul>\n</section>\n";
 }
 
-std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
-  std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n<div class=\"figures\">\n";
-  int shown = 0;
-  std::string why;
-  if (auto path = embed_png(run_dir / "path.png", why)) {
-    stats.path_bytes += path->uri.size();
-    out += "<figure id=\"fig-path\">" + img_tag(*path, "endpoint path") +
-           "<figcaption>path.png: the endpoint path against the reference, with the start, the "
-           "target and ghosted arm poses.</figcaption></figure>\n";
-    ++shown;
-  } else {
-    stats.skipped.push_back("path.png: " + why);
+// Elements scene_svg writes; an SVG with any other (script, foreignObject, a, use, style …)
+// is not inlined.
+constexpr std::string_view kSvgElements[] = {"svg",    "g",    "polyline", "polygon",
+                                             "circle", "line", "rect",     "text"};
+
+bool is_name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+         c == ':' || c == '_';
+}
+
+// Whether an attribute may appear in an inlined SVG: no event handler (on…), no link (…href),
+// no style sheet text.
+bool allowed_svg_attribute(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return !lower.starts_with("on") && lower.find("href") == std::string::npos && lower != "style";
+}
+
+// Checks one tag starting at text[at] == '<' and returns the index after its '>', or npos when
+// it is not a tag of the allowed subset.
+std::size_t check_svg_tag(std::string_view text, std::size_t at) {
+  std::size_t i = at + 1;
+  if (i < text.size() && text[i] == '/') ++i;
+  const std::size_t name_start = i;
+  while (i < text.size() && is_name_char(text[i]))
+    ++i;
+  const std::string_view name = text.substr(name_start, i - name_start);
+  if (std::find(std::begin(kSvgElements), std::end(kSvgElements), name) == std::end(kSvgElements))
+    return std::string_view::npos;
+  while (i < text.size()) {
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\n' || text[i] == '\t'))
+      ++i;
+    if (i < text.size() && text[i] == '>') return i + 1;
+    if (text.substr(i, 2) == "/>") return i + 2;
+    const std::size_t attr_start = i;
+    while (i < text.size() && is_name_char(text[i]))
+      ++i;
+    if (i == attr_start || i + 1 >= text.size() || text[i] != '=' || text[i + 1] != '"' ||
+        !allowed_svg_attribute(text.substr(attr_start, i - attr_start)))
+      return std::string_view::npos;
+    const std::size_t close = text.find('"', i + 2);
+    if (close == std::string_view::npos ||
+        text.substr(i + 2, close - i - 2).find('<') != std::string_view::npos)
+      return std::string_view::npos;
+    i = close + 1;
   }
-  for (const fs::path& file : list_plots(run_dir)) {
-    const std::string name = "plots/" + file.filename().string();
-    if (auto plot = embed_png(file, why)) {
-      stats.plot_bytes += plot->uri.size();
-      out += "<figure class=\"plot\">" + img_tag(*plot, name) + "<figcaption>" + esc(name) + ": " +
-             esc(plot_caption(file.stem().string())) + "</figcaption></figure>\n";
+  return std::string_view::npos;
+}
+
+/// The SVG file's markup for inlining in the page, when it is an <svg> of the subset
+/// render::scene_svg writes (its elements, quoted attributes, no script, link or style);
+/// nullopt with `why` set otherwise, so a planted file cannot run script in the report.
+std::optional<std::string> inline_svg(const fs::path& file, std::string& why) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) {
+    why = "cannot be read";
+    return std::nullopt;
+  }
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+    text.pop_back();
+  bool ok = text.starts_with("<svg ") && text.ends_with("</svg>");
+  for (std::size_t at = text.find('<'); ok && at != std::string::npos; at = text.find('<', at)) {
+    at = check_svg_tag(text, at);
+    ok = at != std::string_view::npos;
+  }
+  if (!ok) {
+    why = "not an SVG of the elements skelarm writes (not inlined)";
+    return std::nullopt;
+  }
+  return text;
+}
+
+// A figure of the page: the SVG beside `png` inlined when there is a usable one, else the PNG;
+// nullopt (with the reasons in stats.skipped) when neither can be shown. `name` is the PNG's
+// path relative to the run folder.
+std::optional<std::string> figure_picture(const fs::path& png, const std::string& name,
+                                          std::string_view alt, ReportStats& stats,
+                                          std::size_t& png_bytes, std::string& shown_name) {
+  const fs::path svg_file = fs::path(png).replace_extension(".svg");
+  const std::string svg_name = fs::path(name).replace_extension(".svg").generic_string();
+  std::string why;
+  std::error_code ec;
+  if (fs::exists(svg_file, ec)) {
+    if (auto svg = inline_svg(svg_file, why)) {
+      stats.svg_bytes += svg->size();
+      shown_name = svg_name;
+      return "<div class=\"pic svg\" role=\"img\" aria-label=\"" + esc(alt) + "\">" + *svg +
+             "</div>";
+    }
+    stats.skipped.push_back(svg_name + ": " + why);
+  }
+  if (auto image = embed_png(png, why)) {
+    png_bytes += image->uri.size();
+    shown_name = name;
+    return "<div class=\"pic\">" + img_tag(*image, alt) + "</div>";
+  }
+  if (why != "missing" || !fs::exists(svg_file, ec)) stats.skipped.push_back(name + ": " + why);
+  return std::nullopt;
+}
+
+std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
+  std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n";
+  out +=
+      "<p class=\"note\">Click a figure (or focus it and press Enter) to enlarge it; Escape "
+      "closes.</p>\n<div class=\"figures\">\n";
+  int shown = 0;
+  std::string file;
+  if (auto pic = figure_picture(run_dir / "path.png", "path.png", "endpoint path", stats,
+                                stats.path_bytes, file)) {
+    out += "<figure id=\"fig-path\" class=\"zoom\" tabindex=\"0\">" + *pic + "<figcaption>" +
+           esc(file) +
+           ": the endpoint path against the reference, with the start, the target and ghosted "
+           "arm poses.</figcaption></figure>\n";
+    ++shown;
+  }
+  for (const fs::path& png : list_plots(run_dir)) {
+    const std::string name = "plots/" + png.filename().string();
+    if (auto pic = figure_picture(png, name, name, stats, stats.plot_bytes, file)) {
+      out += "<figure class=\"plot zoom\" tabindex=\"0\">" + *pic + "<figcaption>" + esc(file) +
+             ": " + esc(plot_caption(png.stem().string())) + "</figcaption></figure>\n";
       ++shown;
-    } else {
-      stats.skipped.push_back(name + ": " + why);
     }
   }
   out += "</div>\n";
@@ -463,6 +570,10 @@ std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
     out +=
         "<p class=\"note\" id=\"no-figures\">This run folder has no path.png or plots "
         "(e.g. a run with --no-render).</p>\n";
+  out +=
+      "<div id=\"lightbox\" role=\"dialog\" aria-modal=\"true\" aria-label=\"enlarged "
+      "figure\" hidden><button type=\"button\" id=\"lightbox-close\" aria-label=\"close\">"
+      "×</button><div id=\"lightbox-body\"></div></div>\n";
   return out + "</section>\n";
 }
 
@@ -523,7 +634,9 @@ std::string animation_section(const ReportPage& page, ReportStats& stats, std::s
       "<label>speed <select id=\"speed\"><option value=\"0.1\">0.1×</option>"
       "<option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option>"
       "<option value=\"1\" selected>1×</option><option value=\"2\">2×</option>"
-      "<option value=\"4\">4×</option></select></label></div></div>\n";
+      "<option value=\"4\">4×</option></select></label>"
+      "<label><input type=\"checkbox\" id=\"loop\"> loop</label>"
+      "<span class=\"note\">keys: ← → one frame, space play/pause</span></div></div>\n";
   data = script_json(Json{{"times", times}, {"frames", numbers}, {"total", files.size()}});
   return out + "</section>\n";
 }
@@ -575,7 +688,17 @@ box-sizing:content-box}
 button{font:inherit;padding:4px 14px;border:1px solid var(--accent);border-radius:6px;
 background:var(--accent);color:#fff;cursor:pointer}
 header{display:flex;align-items:baseline;gap:16px;flex-wrap:wrap}
-.figures{display:grid;grid-template-columns:repeat(auto-fill,minmax(460px,1fr));gap:14px}
+.figures{display:grid;grid-template-columns:minmax(0,1fr);gap:14px}
+.pic.svg svg{display:block;width:100%;height:auto}
+.pic img{max-width:100%;height:auto}
+figure.zoom{cursor:zoom-in}
+#lightbox{position:fixed;inset:0;z-index:10;display:flex;align-items:center;
+justify-content:center;background:rgba(0,0,0,.82);cursor:zoom-out}
+#lightbox[hidden]{display:none}
+#lightbox-body{background:#fff;max-width:98vw;max-height:96vh;overflow:auto}
+#lightbox-body svg,#lightbox-body img{display:block;width:96vw;height:auto;max-height:94vh;
+object-fit:contain}
+#lightbox-close{position:absolute;top:10px;right:16px}
 tr.pass td{color:var(--fg)}
 )css";
 
@@ -592,6 +715,7 @@ constexpr std::string_view kPlayerJs = R"js(
   var times = data.times, n = imgs.length;
   var play = document.getElementById('play'), seek = document.getElementById('seek');
   var label = document.getElementById('frame-time'), speed = document.getElementById('speed');
+  var loop = document.getElementById('loop');
   var current = 0, playing = false, startTime = 0, startWall = 0;
   function show(i) {
     imgs[current].hidden = true;
@@ -601,6 +725,7 @@ constexpr std::string_view kPlayerJs = R"js(
     stage.dataset.current = String(i);
     label.textContent = 't = ' + times[i].toFixed(3) + ' s (frame ' + data.frames[i] + ' of ' +
         data.total + ')';
+    seek.setAttribute('aria-valuetext', times[i].toFixed(3) + ' s');
   }
   // The last shown frame whose time is not after t.
   function frameAt(t) {
@@ -625,6 +750,12 @@ constexpr std::string_view kPlayerJs = R"js(
   function tick() {
     if (!playing) return;
     var t = startTime + (performance.now() - startWall) / 1000 * rate();
+    if (t >= times[n - 1] && loop.checked && n > 1) {  // start over from the first frame
+      show(0);
+      restartClock();
+      timer = setTimeout(tick, 4);
+      return;
+    }
     if (t >= times[n - 1]) { show(n - 1); stop(); return; }
     var i = frameAt(t);
     if (i !== current) show(i);
@@ -641,7 +772,61 @@ constexpr std::string_view kPlayerJs = R"js(
   play.addEventListener('click', function () { if (playing) stop(); else start(); });
   seek.addEventListener('input', function () { show(Number(seek.value)); restartClock(); });
   speed.addEventListener('change', restartClock);
+  // ←/→ step one frame (wrapping when looping), space plays or pauses; not while typing in
+  // another control, and a focused button handles its own space.
+  document.addEventListener('keydown', function (e) {
+    var box = document.getElementById('lightbox');
+    if (box && !box.hidden) return;
+    var target = e.target, tag = target && target.tagName;
+    if (tag === 'SELECT' || tag === 'TEXTAREA' || (tag === 'INPUT' && target !== seek)) return;
+    if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
+      e.preventDefault();
+      var i = current + (e.key === 'ArrowRight' ? 1 : -1);
+      i = loop.checked ? (i + n) % n : Math.max(0, Math.min(n - 1, i));
+      show(i);
+      restartClock();
+    } else if (e.key === ' ' && tag !== 'BUTTON') {
+      e.preventDefault();
+      if (playing) stop(); else start();
+    }
+  });
   show(0);
+})();
+)js";
+
+// Click to enlarge: a figure's picture is copied into a full-window overlay; a click, the close
+// button or Escape closes it, Enter or space on a focused figure opens it.
+constexpr std::string_view kLightboxJs = R"js(
+(function () {
+  'use strict';
+  var box = document.getElementById('lightbox');
+  if (!box) return;
+  var body = document.getElementById('lightbox-body'), opener = null;
+  function open(figure) {
+    var pic = figure.querySelector('.pic');
+    if (!pic || !pic.firstElementChild) return;
+    body.textContent = '';
+    body.appendChild(pic.firstElementChild.cloneNode(true));
+    opener = figure;
+    box.hidden = false;
+    document.getElementById('lightbox-close').focus();
+  }
+  function close() {
+    if (box.hidden) return;
+    box.hidden = true;
+    body.textContent = '';
+    if (opener) opener.focus();
+  }
+  Array.prototype.forEach.call(document.querySelectorAll('figure.zoom'), function (f) {
+    f.addEventListener('click', function () { open(f); });
+    f.addEventListener('keydown', function (e) {
+      if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); open(f); }
+    });
+  });
+  box.addEventListener('click', close);
+  document.addEventListener('keydown', function (e) {
+    if (e.key === 'Escape' && !box.hidden) { e.preventDefault(); close(); }
+  });
 })();
 )js";
 
@@ -730,7 +915,9 @@ std::string report_html(const ReportPage& page, ReportStats* stats_out) {
          ". This page is self-contained: it loads nothing from a network.</footer>\n";
   if (!frame_data.empty())
     out += "<script type=\"application/json\" id=\"frame-data\">" + frame_data + "</script>\n";
-  out += detail::page_close(frame_data.empty() ? std::string_view{} : kPlayerJs);
+  std::string script(kLightboxJs);
+  if (!frame_data.empty()) script += kPlayerJs;
+  out += detail::page_close(script);
 
   stats.total_bytes = out.size();
   if (stats_out) *stats_out = std::move(stats);

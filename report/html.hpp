@@ -14,7 +14,7 @@ namespace skelarm::report {
 struct ReportPage {
   nlohmann::ordered_json metrics{};  ///< the metrics.json document (schema_version 1)
   std::string scenario_toml{};       ///< the resolved scenario, shown verbatim; empty = not shown
-  std::filesystem::path run_dir{};   ///< folder with path.png, plots/*.png, frames/frame_NNNNN.png
+  std::filesystem::path run_dir{};   ///< folder with path.svg/png, plots/*.svg/png, frames/*.png
   int max_frames{120};  ///< most animation frames embedded, evenly spaced; ≤ 0 = none
   /// s, the simulated time of each frame file in frame order; when empty or of another length
   /// the times are spread evenly over [0, run.final_time] and the page says they are approximate.
@@ -28,6 +28,7 @@ struct ReportStats {
   std::size_t frame_bytes{0};        ///< embedded animation frames
   std::size_t plot_bytes{0};         ///< embedded plots/*.png
   std::size_t path_bytes{0};         ///< embedded path.png
+  std::size_t svg_bytes{0};          ///< inlined path.svg and plots/*.svg (their markup)
   std::size_t frames_found{0};       ///< frame files in frames/
   std::size_t frames_shown{0};       ///< frames embedded
   std::vector<std::string> skipped;  ///< images left out and why ("plots/x.png: not a PNG file")
@@ -41,8 +42,10 @@ std::vector<std::filesystem::path> list_frames(const std::filesystem::path& run_
 /// strictly increasing. Empty when total == 0 or max_shown ≤ 0.
 std::vector<std::size_t> pick_frames(std::size_t total, int max_shown);
 
-/// The self-contained report page. Images are read from `page.run_dir` and embedded as base64
-/// data: URIs; missing or unreadable ones are left out and the page says so. Throws
+/// The self-contained report page. Figures are read from `page.run_dir`: path.svg and
+/// plots/*.svg inlined as markup (only the element subset render::scene_svg writes), a PNG
+/// embedded as a base64 data: URI where no usable SVG exists, animation frames as PNG data:
+/// URIs; missing or unreadable ones are left out and the page says so. Throws
 /// std::invalid_argument when `page.metrics` is not a schema_version 1 metrics document.
 std::string report_html(const ReportPage& page, ReportStats* stats = nullptr);
 

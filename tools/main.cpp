@@ -132,7 +132,7 @@ void describe_program(CLI::App& app) {
       "  skelarm run scenarios/reach.toml --out out/reach\n"
       "  skelarm batch scenarios/reach.toml --controller ct.toml --controller mpc.toml --out "
       "out/cmp\n"
-      "  skelarm render out/reach/run.sklog.npz --fps 500 --video out/reach/reach.mp4\n"
+      "  skelarm render out/reach/run.sklog.npz --fps 500 --video reach.mp4\n"
       "  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'\n"
       "  skelarm inspect reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
       "  skelarm ik reach.toml --target=0.55,1.21 --method=lm\n" +

@@ -74,6 +74,10 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
   in.controller = facts.controller;
   in.tau_max = facts.tau_max;
   render::RenderOptions ro = settings;
+  if (ro.video && ro.video->is_relative()) {  // a relative --video lands in the run folder
+    ro.video = dir / *ro.video;
+    fs::create_directories(ro.video->parent_path());
+  }
   const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
   ro.progress = [&](long k, long total) {
     throw_if_interrupted();  // after every frame: a signal stops the frame loop at once

@@ -92,10 +92,13 @@ ProductOptions products_of(const ProductArgs& a) {
     throw UsageError(std::string("--backend: ") + e.what());
   }
   if (!a.video.empty()) {
-    if (a.no_render || a.no_frames)
-      throw UsageError(
-          "--video needs the frames: it cannot be combined with --no-render or --no-frames");
-    p.video = fs::absolute(a.video);
+    if (a.no_render)
+      throw UsageError("--video needs the frames: it cannot be combined with --no-render");
+    if (!render::video_format_of(a.video))
+      throw UsageError(std::string("--video: ") + render::kVideoFormatsText + ", got \"" + a.video +
+                       "\"");
+    // Relative to the run folder (write_products resolves it there); absolute as given.
+    p.video = fs::path(a.video);
   }
   p.thresholds = a.thresholds;
   check_thresholds_syntax(p.thresholds);
@@ -117,7 +120,7 @@ void install_work_limits(const ProductArgs& a, const ProductOptions& p, Work wor
   io::WorkLimits limits = a.limits;
   if (work == Work::read_log) limits.max_steps = kNoCap;
   limits.fps_override = p.fps;
-  limits.frames = p.render && p.frames.value_or(true);
+  limits.frames = p.render && (p.frames.value_or(true) || p.video.has_value());
   io::set_work_limits(limits);
 }
 
@@ -499,8 +502,10 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
         ->type_name("WxH");
     sub->add_option("--backend", a.backend, "off-screen GL: auto (default), osmesa or egl")
         ->type_name("B");
-    sub->add_option("--video", a.video, "also encode the frames into this .mp4 (needs ffmpeg)")
-        ->type_name("FILE.mp4");
+    sub->add_option("--video", a.video,
+                    "also encode the frames into this .mp4, .webm, .gif or animated .png (needs "
+                    "ffmpeg; a relative path is inside the run folder; works with --no-frames)")
+        ->type_name("FILE");
   }
   if (report)
     sub->add_option("--threshold", a.thresholds,

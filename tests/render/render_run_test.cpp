@@ -24,6 +24,7 @@
 #include "render/scene/palette.hpp"
 #include "render/scene/path_plot.hpp"
 #include "render/scene/run_plots.hpp"
+#include "render/scene/svg.hpp"
 #include "support/skip.hpp"
 #include "test_support.hpp"
 
@@ -57,6 +58,11 @@ struct TempDir {
   }
   ~TempDir() { fs::remove_all(path); }
 };
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::vector<char> bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -147,16 +153,22 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
   CHECK(r.frames == 61);
   CHECK(progress_calls == 61);
   CHECK(progress_total == 61);
-  REQUIRE(r.files.size() == 61 + 1 + 3);
+  // Frames, then each picture as PNG and SVG (the same scene written twice).
+  REQUIRE(r.files.size() == 61 + 2 * (1 + 3));
   CHECK(r.files.front() == "frames/frame_00000.png");
   CHECK(r.files[60] == "frames/frame_00060.png");
   CHECK(r.files[61] == "path.png");
-  CHECK(r.files[62] == "plots/joint_error.png");
-  CHECK(r.files[63] == "plots/endpoint_error.png");
-  CHECK(r.files[64] == "plots/torque.png");
+  CHECK(r.files[62] == "path.svg");
+  CHECK(r.files[63] == "plots/joint_error.png");
+  CHECK(r.files[64] == "plots/joint_error.svg");
+  CHECK(r.files[65] == "plots/endpoint_error.png");
+  CHECK(r.files[66] == "plots/endpoint_error.svg");
+  CHECK(r.files[67] == "plots/torque.png");
+  CHECK(r.files[68] == "plots/torque.svg");
   for (const fs::path& f : r.files)
     CHECK(fs::is_regular_file(dir.path / f));
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.png"));
+  CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.svg"));
   CHECK_FALSE(r.renderer.empty());
   CHECK(r.canvas.images == 65);
   CHECK(r.wall_seconds > 0.0);
@@ -197,6 +209,19 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
       for (int x = 10; x < 400; ++x)
         text_pixels += dark(img.at(x, y));
     CHECK(text_pixels > 100);
+  }
+  SECTION("each SVG is the scene its PNG was drawn from") {
+    PlotLayout L;
+    const Scene path_scene = plot_scene(path_plot_spec(fx.input, opt), canvas.text_metrics(), &L);
+    CHECK(read_text(dir.path / "path.svg") ==
+          scene_svg(path_scene, path_scene.width, path_scene.height));
+    for (const RunPlot& p : run_plots(fx.input, opt.width, opt.height)) {
+      INFO(p.file);
+      const Scene scene = plot_scene(p.spec, canvas.text_metrics());
+      const std::string svg = read_text(dir.path / fs::path(p.file).replace_extension(".svg"));
+      CHECK(svg == scene_svg(scene, scene.width, scene.height));
+      CHECK(svg.find("font-family=\"DejaVu Sans\"") != std::string::npos);
+    }
   }
   SECTION("path.png and the plots show their axes boxes") {
     PlotLayout L;
@@ -257,8 +282,15 @@ TEST_CASE("render_run is deterministic and counts frames by fps", "[render_run]"
     TempDir c("render_noframes");
     const RenderResult r = render_run(fx.input, opt, c.path);
     CHECK(r.frames == 0);
-    CHECK(r.files.size() == 4);
+    CHECK(r.files.size() == 2 * 4);
     CHECK_FALSE(fs::exists(c.path / "frames"));
+    // A plot this log has no data for, left by an earlier rendering, goes in both forms.
+    std::ofstream(c.path / "plots/mpc_solve_time.png") << "old";
+    std::ofstream(c.path / "plots/mpc_solve_time.svg") << "old";
+    render_run(fx.input, opt, c.path);
+    CHECK_FALSE(fs::exists(c.path / "plots/mpc_solve_time.png"));
+    CHECK_FALSE(fs::exists(c.path / "plots/mpc_solve_time.svg"));
+    CHECK(fs::exists(c.path / "plots/torque.svg"));
   }
 }
 
@@ -272,6 +304,18 @@ TEST_CASE("render_run --video pipes frames to ffmpeg or says it is missing", "[r
   opt.frames = false;
   opt.video = dir.path / "run.mp4";
 
+  SECTION("an unknown extension is refused before any work") {
+    opt.video = dir.path / "run.avi";
+    CHECK_THROWS_AS(render_run(fx.input, opt, dir.path), std::invalid_argument);
+    CHECK_FALSE(fs::exists(dir.path));
+    CHECK(video_format_of("a/b.MP4") == VideoFormat::mp4);
+    CHECK(video_format_of("b.webm") == VideoFormat::webm);
+    CHECK(video_format_of("b.gif") == VideoFormat::gif);
+    CHECK(video_format_of("b.png") == VideoFormat::apng);
+    CHECK(video_format_of("b.apng") == VideoFormat::apng);
+    CHECK_FALSE(video_format_of("b.mkv"));
+    CHECK_FALSE(video_format_of("mp4"));
+  }
   SECTION("ffmpeg missing") {
     const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
     ::setenv("PATH", "/nonexistent", 1);

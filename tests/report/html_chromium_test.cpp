@@ -16,9 +16,11 @@
 
 #include "html_fixture.hpp"
 #include "render/png.hpp"
+#include "render/scene/svg.hpp"
 #include "report/batch.hpp"
 #include "report/html.hpp"
 #include "report/html_text.hpp"
+#include "support/chromium.hpp"
 #include "support/skip.hpp"
 
 namespace fs = std::filesystem;
@@ -26,52 +28,13 @@ using skelarm::test::html::Json;
 
 namespace {
 
-constexpr const char* kChromium = "/usr/bin/chromium";
-// Virtual time the browser lets the page run (ms): loading data: images and the load event take
-// far less; the probe scripts below wait 500 ms of it.
-constexpr int kVirtualTimeMs = 3000;
-// Wall-clock limit of one browser run (s); a normal run takes about one second.
-constexpr int kTimeoutS = 60;
-
-struct Browser {
-  int exit_code{-1};
-  std::string dom;  ///< --dump-dom output
-  std::string log;  ///< stderr with --enable-logging=stderr
-};
+using skelarm::test::Browser;
+using skelarm::test::file_url;
+using skelarm::test::kChromium;
+using skelarm::test::run_chromium;
 
 std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s)
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string file_url(const fs::path& file) {
-  return "file://" + skelarm::report::url_path_escape(fs::absolute(file).generic_string());
-}
-
-/// Runs headless chromium on `page` with `mode` ("--dump-dom" or "--screenshot=…") in a fresh
-/// profile folder, so no state is shared between runs.
-Browser run_chromium(const fs::path& page, const std::string& mode) {
-  static int run = 0;
-  const fs::path work = page.parent_path() / ("chromium_" + std::to_string(run++));
-  fs::create_directories(work / "profile");
-  const std::string cmd =
-      "timeout " + std::to_string(kTimeoutS) + " " + kChromium +
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-      " --disable-background-networking --disable-component-update --disable-sync"
-      " --user-data-dir=" +
-      quote((work / "profile").string()) +
-      " --virtual-time-budget=" + std::to_string(kVirtualTimeMs) +
-      " --enable-logging=stderr --v=0 --window-size=1280,2400 " + mode + " " +
-      quote(file_url(page)) + " > " + quote((work / "dom.html").string()) + " 2> " +
-      quote((work / "log.txt").string());
-  const int status = std::system(cmd.c_str());
-  Browser b;
-  b.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  b.dom = skelarm::test::html::read_text(work / "dom.html");
-  b.log = skelarm::test::html::read_text(work / "log.txt");
-  return b;
+  return skelarm::test::shell_quote(s);
 }
 
 /// Console lines chromium logged for `page` (uncaught exceptions, console.* calls, CSP
@@ -165,6 +128,52 @@ window.addEventListener('load', function () {
     r.afterPlay = Number(stage.dataset.current);
     document.body.dataset.probe = JSON.stringify(r);
     throw new Error('skelarm-probe');
+  }, 500);
+});
+</script>
+)js";
+
+// Keys on the player (←/→ stepping, clamped or wrapping with loop, space), a looping playback
+// past the last frame, and the lightbox opened on the SVG figure (where keys leave the player
+// alone) and closed by Escape.
+const std::string kKeysProbe = R"js(<script>
+window.addEventListener('load', function () {
+  var r = {};
+  var stage = document.getElementById('frames'), play = document.getElementById('play');
+  var label = document.getElementById('frame-time'), box = document.getElementById('lightbox');
+  function key(k) {
+    document.body.dispatchEvent(new KeyboardEvent('keydown', {key: k, bubbles: true}));
+  }
+  function at() { return Number(stage.dataset.current); }
+  key('ArrowRight'); key('ArrowRight');
+  r.afterRight = at();
+  r.label = label.textContent;
+  key('ArrowLeft'); r.afterLeft = at();
+  key('ArrowLeft'); key('ArrowLeft'); r.clamped = at();
+  document.getElementById('loop').checked = true;
+  key('ArrowLeft'); r.wrapped = at();
+  r.seekTime = document.getElementById('seek').getAttribute('aria-valuetext');
+  key('ArrowLeft'); key('ArrowLeft');  // frame 8 of 10, t = 0.7 s
+  key(' ');
+  r.button = play.textContent;
+  setTimeout(function () {
+    // 500 ms at 1x from t = 0.7 s passes the end (0.9 s) and starts over near t = 0.3 s.
+    r.afterLoop = at();
+    r.stillPlaying = play.textContent;
+    key(' ');
+    r.paused = play.textContent;
+    var figures = document.querySelectorAll('figure.zoom');
+    r.figures = figures.length;
+    figures[1].click();
+    r.open = !box.hidden;
+    r.enlarged = document.getElementById('lightbox-body').firstElementChild.tagName;
+    var before = at();
+    key('ArrowRight');
+    r.keyIgnored = at() === before;
+    key('Escape');
+    r.closed = box.hidden;
+    r.empty = document.getElementById('lightbox-body').children.length === 0;
+    document.body.dataset.probe = JSON.stringify(r);
   }, 500);
 });
 </script>
@@ -279,6 +288,43 @@ TEST_CASE(
   // frame clock makes it a frame or two either way.
   CHECK(r["afterPlay"].get<int>() >= 6);
   CHECK(r["afterPlay"].get<int>() <= 9);
+}
+
+TEST_CASE("in chromium the player steps by keys, loops, and figures enlarge in the lightbox",
+          "[html][chromium]") {
+  if (!have_chromium()) return;
+  const fs::path dir = skelarm::test::html::make_run_folder("chromium_keys", 10);
+  // An SVG figure beside the fixture's PNGs, as render_run writes it.
+  skelarm::render::Scene scene{.width = 128, .height = 48};
+  scene.add(skelarm::render::Text{.anchor = {4, 30}, .text = "joint error", .size_px = 12});
+  const std::string svg = skelarm::render::scene_svg(scene, scene.width, scene.height);
+  write_text(dir / "plots/joint_error.svg", svg);
+  const fs::path page = dir / "report.html";
+  write_text(page, with_probe(skelarm::report::report_html(fixture_page(dir)), kKeysProbe));
+
+  const Browser b = run_chromium(page, "--dump-dom");
+  check_loaded_cleanly(b, page);
+  const auto probe = body_attribute(b.dom, "data-probe");
+  REQUIRE(probe);
+  INFO(*probe);
+  const Json r = Json::parse(*probe);
+  CHECK(r["afterRight"] == 2);
+  CHECK(r["label"] == "t = 0.200 s (frame 3 of 10)");
+  CHECK(r["afterLeft"] == 1);
+  CHECK(r["clamped"] == 0);  // without loop ← stops at the first frame
+  CHECK(r["wrapped"] == 9);  // with loop it wraps to the last
+  CHECK(r["seekTime"] == "0.900 s");
+  CHECK(r["button"] == "Pause");
+  // Looping: past the end it started over (without loop it would rest on frame 9, paused).
+  CHECK(r["afterLoop"].get<int>() <= 5);
+  CHECK(r["stillPlaying"] == "Pause");
+  CHECK(r["paused"] == "Play");
+  CHECK(r["figures"] == 3);  // path.png, joint_error.svg, torque.png
+  CHECK(r["open"] == true);
+  CHECK(r["enlarged"] == "svg");
+  CHECK(r["keyIgnored"] == true);
+  CHECK(r["closed"] == true);
+  CHECK(r["empty"] == true);
 }
 
 TEST_CASE("the batch index loads in chromium and its headings sort the runs", "[html][chromium]") {

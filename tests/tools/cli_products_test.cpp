@@ -202,7 +202,7 @@ TEST_CASE("render --video pipes the frames to ffmpeg, and says so when ffmpeg is
       {"render", "a/run.sklog.npz", "--out", "v", "--video", "v.mp4"}, dir, {"PATH=/nonexistent"});
   CHECK(missing.exit_code == 3);
   CHECK_THAT(missing.err, Catch::Contains("ffmpeg") && Catch::Contains("not installed"));
-  CHECK(!fs::exists(dir / "v.mp4"));
+  CHECK(!fs::exists(dir / "v/v.mp4"));
   if (!fs::exists("/usr/bin/ffmpeg")) {
     SKELARM_SKIP("ffmpeg is not installed: the video itself is not tested");
     return;
@@ -212,11 +212,13 @@ TEST_CASE("render --video pipes the frames to ffmpeg, and says so when ffmpeg is
                                    dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const std::string mp4 = test::read_text(dir / "v.mp4");
+  // A relative --video path is inside the run folder (--out).
+  CHECK_FALSE(fs::exists(dir / "v.mp4"));
+  const std::string mp4 = test::read_text(dir / "v/v.mp4");
   REQUIRE(mp4.size() > 1000);
   CHECK(mp4.substr(4, 4) == "ftyp");  // an ISO-BMFF (MP4) file
   // ffmpeg wrote a hidden temporary file that was renamed into place.
-  for (const auto& e : fs::directory_iterator(dir))
+  for (const auto& e : fs::directory_iterator(dir / "v"))
     CHECK(e.path().filename().string()[0] != '.');
 }
 

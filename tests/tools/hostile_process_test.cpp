@@ -369,8 +369,11 @@ TEST_CASE("hostile: --video never renames over a link, FIFO or device",
   std::ofstream(root / "notes.txt") << "keep me\n";
   fs::create_symlink("notes.txt", root / "link.mp4");
   REQUIRE(::mkfifo((root / "pipe.mp4").c_str(), 0600) == 0);
+  fs::create_directory(root / "folder.mp4");
   const auto before = snapshot(root);
-  for (const std::string& video : {"link.mp4", "pipe.mp4", "/dev/null"}) {
+  // Absolute paths: a relative --video path would be inside the run folder.
+  for (const std::string& video : {(root / "link.mp4").string(), (root / "pipe.mp4").string(),
+                                   (root / "folder.mp4").string()}) {
     INFO(video);
     const BoundedResult r =
         run_bounded({"render", "r/run.sklog.npz", "--out", "v", "--video", video, "--quiet"}, root);
@@ -378,6 +381,11 @@ TEST_CASE("hostile: --video never renames over a link, FIFO or device",
     CHECK(r.exit_code == 3);
     CHECK_THAT(r.err, Contains("is not a regular file"));
   }
+  // A device has no video extension: refused as usage before anything is opened.
+  const BoundedResult device = run_bounded(
+      {"render", "r/run.sklog.npz", "--out", "v", "--video", "/dev/null", "--quiet"}, root);
+  CHECK(device.exit_code == 2);
+  CHECK_THAT(device.err, Contains("--video: the video must end in"));
   CHECK(fs::is_symlink(fs::symlink_status(root / "link.mp4")));
   CHECK(fs::is_fifo(fs::symlink_status(root / "pipe.mp4")));
   CHECK(fs::is_character_file(fs::symlink_status("/dev/null")));
