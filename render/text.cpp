@@ -2,6 +2,8 @@
 
 #include "render/text.hpp"
 
+#include "render/scene/text_baseline.hpp"
+
 #include <ft2build.h>
 #include FT_FREETYPE_H
 #include FT_ADVANCES_H
@@ -253,21 +255,7 @@ bool Font::append(const Text& text, Vec2 anchor, Mesh& mesh) {
                     : text.halign == HAlign::center ? -0.5 * w
                                                     : -w;
   const double asc = ascent(text.size_px), desc = descent(text.size_px);
-  double baseline = 0.0;
-  switch (text.valign) {
-    case VAlign::top:
-      baseline = asc;
-      break;
-    case VAlign::middle:
-      baseline = 0.5 * (asc - desc);
-      break;
-    case VAlign::baseline:
-      baseline = 0.0;
-      break;
-    case VAlign::bottom:
-      baseline = -desc;
-      break;
-  }
+  const double baseline = baseline_offset(text.valign, asc, desc);
   // Whole-pixel placement keeps glyph texels on pixel centres (no resampling blur), also
   // when rotated by 90°.
   const double ox = static_cast<double>(round_to_long(anchor.x));

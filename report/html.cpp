@@ -704,6 +704,7 @@ tr.pass td{color:var(--fg)}
 
 // The animation player: shows one frame <img> at a time and plays them at the simulated times
 // (scaled by the speed), so playback speed does not depend on how many frames are embedded.
+// One closure over the player's state (longer than a screen: its handlers share that state).
 constexpr std::string_view kPlayerJs = R"js(
 (function () {
   'use strict';

@@ -1,5 +1,7 @@
 #include "render/scene/svg.hpp"
 
+#include "render/scene/text_baseline.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -141,22 +143,8 @@ class SvgWriter {
     if (t.text.empty()) return;
     const Vec2 at = px(t.anchor, t.space);
     const double asc = kSvgFontAscentEm * t.size_px, desc = kSvgFontDescentEm * t.size_px;
-    // Baseline offset along the text's own "down" direction, as the canvas places it.
-    double baseline = 0.0;
-    switch (t.valign) {
-      case VAlign::top:
-        baseline = asc;
-        break;
-      case VAlign::middle:
-        baseline = 0.5 * (asc - desc);
-        break;
-      case VAlign::baseline:
-        baseline = 0.0;
-        break;
-      case VAlign::bottom:
-        baseline = -desc;
-        break;
-    }
+    // The baseline where the canvas puts it, along the text's own "down" direction.
+    const double baseline = baseline_offset(t.valign, asc, desc);
     const char* anchor = t.halign == HAlign::left     ? "start"
                          : t.halign == HAlign::center ? "middle"
                                                       : "end";

@@ -210,19 +210,6 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
         text_pixels += dark(img.at(x, y));
     CHECK(text_pixels > 100);
   }
-  SECTION("each SVG is the scene its PNG was drawn from") {
-    PlotLayout L;
-    const Scene path_scene = plot_scene(path_plot_spec(fx.input, opt), canvas.text_metrics(), &L);
-    CHECK(read_text(dir.path / "path.svg") ==
-          scene_svg(path_scene, path_scene.width, path_scene.height));
-    for (const RunPlot& p : run_plots(fx.input, opt.width, opt.height)) {
-      INFO(p.file);
-      const Scene scene = plot_scene(p.spec, canvas.text_metrics());
-      const std::string svg = read_text(dir.path / fs::path(p.file).replace_extension(".svg"));
-      CHECK(svg == scene_svg(scene, scene.width, scene.height));
-      CHECK(svg.find("font-family=\"DejaVu Sans\"") != std::string::npos);
-    }
-  }
   SECTION("path.png and the plots show their axes boxes") {
     PlotLayout L;
     plot_scene(path_plot_spec(fx.input, opt), canvas.text_metrics(), &L);
@@ -242,6 +229,27 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
         }
       CHECK(coloured > 200);
     }
+  }
+}
+
+TEST_CASE("render_run writes each picture's SVG from the scene of its PNG", "[render_run][svg]") {
+  if (!have_reference_log() || !have_gl()) return;
+  const ReachFixture fx = ReachFixture::load();
+  TempDir dir("render_svg");
+  RenderOptions opt;
+  opt.frames = false;
+  render_run(fx.input, opt, dir.path);
+  Canvas canvas(opt.backend, opt.width, opt.height);
+  PlotLayout L;
+  const Scene path_scene = plot_scene(path_plot_spec(fx.input, opt), canvas.text_metrics(), &L);
+  CHECK(read_text(dir.path / "path.svg") ==
+        scene_svg(path_scene, path_scene.width, path_scene.height));
+  for (const RunPlot& p : run_plots(fx.input, opt.width, opt.height)) {
+    INFO(p.file);
+    const Scene scene = plot_scene(p.spec, canvas.text_metrics());
+    const std::string svg = read_text(dir.path / fs::path(p.file).replace_extension(".svg"));
+    CHECK(svg == scene_svg(scene, scene.width, scene.height));
+    CHECK(svg.find("font-family=\"DejaVu Sans\"") != std::string::npos);
   }
 }
 

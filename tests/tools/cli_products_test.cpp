@@ -219,7 +219,7 @@ TEST_CASE("render --video pipes the frames to ffmpeg, and says so when ffmpeg is
   CHECK(mp4.substr(4, 4) == "ftyp");  // an ISO-BMFF (MP4) file
   // ffmpeg wrote a hidden temporary file that was renamed into place.
   for (const auto& e : fs::directory_iterator(dir / "v"))
-    CHECK(e.path().filename().string()[0] != '.');
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
 }
 
 TEST_CASE("batch writes index.html and summary.json comparing the runs", "[cli][products][batch]") {

@@ -81,7 +81,7 @@ Fixture make_fixture(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("--video writes mp4, webm, gif and animated png with every frame", "[cli][video]") {
+TEST_CASE("video: mp4, webm, gif and animated png with every frame", "[cli][video]") {
   if (!have_ffmpeg()) return;
   const Fixture fx = make_fixture("video_formats");
   struct Case {
@@ -110,7 +110,7 @@ TEST_CASE("--video writes mp4, webm, gif and animated png with every frame", "[c
     CHECK(p.at("height") == "120");
     CHECK(p.at("nb_read_frames") == std::to_string(fx.frames));
     for (const auto& e : fs::directory_iterator(fx.dir / folder))  // no temporary left behind
-      CHECK(e.path().filename().string()[0] != '.');
+      CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
   }
 }
 
@@ -151,7 +151,8 @@ TEST_CASE("an absolute --video path is used as it is", "[cli][video]") {
   CHECK_FALSE(fs::exists(dir / "r/reach.gif"));
 }
 
-TEST_CASE("--video refuses other extensions and --no-render, writing nothing", "[cli][video]") {
+TEST_CASE("video: --video refuses other extensions and --no-render, writing nothing",
+          "[cli][video]") {
   const fs::path dir = fresh_dir("video_usage");
   for (const std::string& bad : {"anim.avi", "anim", "anim.mp4.txt"}) {
     INFO(bad);

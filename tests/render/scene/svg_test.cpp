@@ -167,24 +167,32 @@ TEST_CASE("scene_svg writes every item kind as well-formed SVG at the scene's pi
     CHECK(el[11].attrs.at("fill") == "#ffffff");
     CHECK(el[11].attrs.at("stroke") == "#262626");
   }
-  SECTION("text: DejaVu Sans, size, anchor, baseline from the alignment, rotation, escaping") {
-    const SvgElement& title = el[12];
-    CHECK(title.text == "a < b & \"c\"");
-    CHECK(title.attrs.at("font-family") == "DejaVu Sans");
-    CHECK(title.attrs.at("font-size") == "15.6");
-    CHECK(title.attrs.at("font-weight") == "bold");
-    CHECK(title.attrs.at("text-anchor") == "middle");
-    CHECK_THAT(attr_num(title, "y"), WithinAbs(10.0 + kSvgFontAscentEm * 15.6, kSvgTol));
-    CHECK(title.attrs.count("transform") == 0);
-    const SvgElement& label = el[13];
-    CHECK_THAT(attr_num(label, "y"), WithinAbs(100.0 - kSvgFontDescentEm * 13.2, kSvgTol));
-    CHECK(label.attrs.at("transform") == "rotate(-90 12 100)");
-    const SvgElement& tick = el[14];
-    CHECK(tick.attrs.at("text-anchor") == "end");
-    CHECK_THAT(attr_num(tick, "x"), WithinAbs(120.0, kSvgTol));  // a world anchor, mapped
-    CHECK_THAT(attr_num(tick, "y"),
-               WithinAbs(180.0 + 0.5 * (kSvgFontAscentEm - kSvgFontDescentEm) * 12.0, kSvgTol));
-  }
+}
+
+TEST_CASE("scene_svg writes text in DejaVu Sans at the canvas's size, anchor and baseline",
+          "[svg][scene]") {
+  if (!have_python()) return;
+  const auto parsed = parse_svg_with_python(scene_svg(every_item_scene(), 640, 400));
+  INFO(parsed.error);
+  REQUIRE(parsed.ok);
+  const std::vector<SvgElement>& el = parsed.elements;
+  REQUIRE(el.size() == 15);
+  const SvgElement& title = el[12];
+  CHECK(title.text == "a < b & \"c\"");
+  CHECK(title.attrs.at("font-family") == "DejaVu Sans");
+  CHECK(title.attrs.at("font-size") == "15.6");
+  CHECK(title.attrs.at("font-weight") == "bold");
+  CHECK(title.attrs.at("text-anchor") == "middle");
+  CHECK_THAT(attr_num(title, "y"), WithinAbs(10.0 + kSvgFontAscentEm * 15.6, kSvgTol));
+  CHECK(title.attrs.count("transform") == 0);
+  const SvgElement& label = el[13];
+  CHECK_THAT(attr_num(label, "y"), WithinAbs(100.0 - kSvgFontDescentEm * 13.2, kSvgTol));
+  CHECK(label.attrs.at("transform") == "rotate(-90 12 100)");
+  const SvgElement& tick = el[14];
+  CHECK(tick.attrs.at("text-anchor") == "end");
+  CHECK_THAT(attr_num(tick, "x"), WithinAbs(120.0, kSvgTol));  // a world anchor, mapped
+  CHECK_THAT(attr_num(tick, "y"),
+             WithinAbs(180.0 + 0.5 * (kSvgFontAscentEm - kSvgFontDescentEm) * 12.0, kSvgTol));
 }
 
 TEST_CASE("scene_svg of a plot keeps its series, coordinates and tick labels", "[svg][scene]") {
