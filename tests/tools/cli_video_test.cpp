@@ -169,3 +169,19 @@ TEST_CASE("video: --video refuses other extensions and --no-render, writing noth
   CHECK_THAT(no_render.err, Contains("--video needs the frames") && Contains("--no-render"));
   CHECK(fs::is_empty(dir));
 }
+
+TEST_CASE("video: frames piped to ffmpeg still count against --max-frames", "[cli][video]") {
+  const fs::path dir = fresh_dir("video_frame_cap");
+  // 61 frames at 30 fps: without a video --no-frames draws none, with one it draws them all.
+  const auto no_video = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "a",
+                                           "--quiet", "--no-frames", "--max-frames", "5"},
+                                          dir);
+  CHECK(no_video.exit_code == 0);
+  const auto video = test::run_skelarm({"run", scenario_path("reach.toml"), "--out", "b", "--quiet",
+                                        "--no-frames", "--max-frames", "5", "--video", "b.mp4"},
+                                       dir);
+  CHECK(video.exit_code == 2);
+  CHECK_THAT(video.err, Contains("the animation would have 61 frames") &&
+                            Contains("more than the limit of 5"));
+  CHECK_FALSE(fs::exists(dir / "b"));
+}
