@@ -392,7 +392,8 @@ TEST_CASE("the page's own text and code are small next to its images", "[html][s
   ReportStats stats;
   const std::string html =
       report_html(page_for(dir, skelarm::test::html::sample_mpc_metrics()), &stats);
-  const std::size_t images = stats.frame_bytes + stats.plot_bytes + stats.path_bytes;
+  const std::size_t images =
+      stats.frame_bytes + stats.plot_bytes + stats.path_bytes + stats.svg_bytes;
   const std::size_t text = stats.total_bytes - images;
   // Measured ≈ 33 kB (style sheet, scripts, tables, 65 img tags); 48 kB leaves room for more
   // rows without letting the page grow per frame unnoticed.
