@@ -136,7 +136,7 @@ void describe_program(CLI::App& app) {
       "  skelarm batch scenarios/reach.toml --controller "
       "scenarios/controllers/computed_torque.toml "
       "--controller scenarios/controllers/mpc.toml --out out/cmp\n"
-      "  skelarm render out/reach/run.sklog.npz --fps 500 --video out/reach/reach.mp4\n"
+      "  skelarm render out/reach/run.sklog.npz --fps 500 --video reach.mp4\n"
       "  skelarm report out/reach/run.sklog.npz --threshold 'endpoint.final_error<=0.001'\n"
       "  skelarm inspect scenarios/reach.toml --q=0.6,1.0 --dq=0.1,-0.2\n"
       "  skelarm ik scenarios/reach.toml --target=0.55,1.21 --method=lm\n" +
