@@ -135,7 +135,9 @@ skelarm::StateLog recording(int n) {
 
 /// Build the run of an accepted scenario and take one control step. build_run documents
 /// std::invalid_argument (which SKELARM_FUZZ_STRICT=1 turns into a finding: the loader let
-/// through what the engine rejects); anything else is a finding.
+/// through what the engine rejects) and, for a tracking task, the located InputError of a
+/// recording that does not fit the task (check_recording: here the fixed 5-sample recording
+/// against e.g. a longer filter window); anything else is a finding.
 void build(const Scenario& s) {
   if (!cheap_to_build(s)) return;
   const skelarm::StateLog rec = recording(static_cast<int>(s.skeleton.links.size()));
@@ -145,6 +147,8 @@ void build(const Scenario& s) {
     run.controller->reset(0.0, run.initial);
     run.controller->update(0.0, run.initial);
     run.controller->control(0.0, run.initial, tau);
+  } catch (const InputError&) {
+    return;  // the recording does not fit the task: the documented rejection
   } catch (const std::invalid_argument& e) {
     if (strict()) finding("build_run rejects a scenario the loader accepted", e.what());
   }
