@@ -1,5 +1,6 @@
 #include "report/products.hpp"
 
+#include "engine/base/text.hpp"
 #include "engine/control/controllers.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/run_record.hpp"
@@ -53,7 +54,19 @@ RunFacts run_facts(const Scenario& s, const BuiltRun& built, const StateLog& log
   // samples (the rule the CLI has always written to metrics.json).
   if (f.task && !uses_resolved_rate(s.task)) f.ik = built.ik_health;
   f.reference = reference_path(f, built, log);
+  f.reference_note = reference_note_for(s.task, s.simulator.dt);
   return f;
+}
+
+std::string reference_note_for(const TaskSpec& task, double dt) {
+  const TaskToJoints* to = task_to_joints(task);
+  const auto* ik = to ? std::get_if<IkConversion>(&to->method) : nullptr;
+  if (!ik || ik->interpolation != ReferenceInterpolation::linear || !(to->reference_dt > dt))
+    return "";
+  return "The reference is interpolated linearly between samples reference_dt = " +
+         format_number(to->reference_dt) + " s apart (the simulation step is " + format_number(dt) +
+         " s): the ripple in the joint error comes from that; reference_interpolation = "
+         "\"cubic\" removes it.";
 }
 
 RunFacts log_only_facts(const StateLog& log) {

@@ -36,7 +36,16 @@ struct RunFacts {
   std::optional<double> duration{};     ///< s, the scenario's; nullopt for a bare log
   std::optional<double> dt{};           ///< s, the scenario's; nullopt for a bare log
   std::vector<Threshold> thresholds{};  ///< the scenario's [report.thresholds], in file order
+  /// Why the joint error ripples, for an IK-converted reference read linearly between samples
+  /// farther apart than the simulation step (reference_note_for); empty otherwise.
+  std::string reference_note{};
 };
+
+/// The sentence explaining the ripple of a linearly interpolated IK reference ("The reference is
+/// interpolated linearly between samples reference_dt = 0.02 s apart (the simulation step is
+/// 0.001 s): …"), when the task is converted by IK with reference_interpolation = "linear" and
+/// reference_dt > dt; empty otherwise.
+std::string reference_note_for(const TaskSpec& task, double dt);
 
 /// The facts of `log`, recorded from scenario `s`, which build_run turned into `built`.
 /// Throws std::invalid_argument for a tau_max that does not fit the arm.

@@ -190,9 +190,14 @@ struct TaskWriter {
 
 void write_to_joints(Writer& w, const TaskToJoints& to) {
   w.key("conversion", string(to_string(to.conversion()), "task.conversion"));
-  if (const auto* ik = std::get_if<IkConversion>(&to.method))
-    w.key("ik_method", string(to_string(ik->ik_method), "task.ik_method"));
+  const auto* ik = std::get_if<IkConversion>(&to.method);
+  if (ik) w.key("ik_method", string(to_string(ik->ik_method), "task.ik_method"));
   w.key("reference_dt", number(to.reference_dt));
+  // Written only when not the default, so that the saved scenarios of earlier runs stay as
+  // they were.
+  if (ik && ik->interpolation != ReferenceInterpolation::linear)
+    w.key("reference_interpolation",
+          string(to_string(ik->interpolation), "task.reference_interpolation"));
   if (const auto* rr = std::get_if<ResolvedRateConversion>(&to.method)) {
     w.key("damping", number(rr->damping));
     w.key("k_task", number(rr->k_task));

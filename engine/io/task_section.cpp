@@ -279,7 +279,8 @@ void read_settings(TableReader& t, const TaskContext& c, JointReachingTaskSpec& 
   task.q_target_deg = t.numbers("q_target", c.dof, Rule::any(), kPerJoint);
 }
 
-/// conversion, ik_method / damping and k_task, reference_dt; a key of the other conversion
+/// conversion, ik_method and reference_interpolation / damping and k_task, reference_dt; a key
+/// of the other conversion
 /// gets a hint.
 TaskToJoints read_to_joints(TableReader& t, double duration, std::vector<KeyHint>& hints) {
   TaskToJoints to;
@@ -287,7 +288,9 @@ TaskToJoints read_to_joints(TableReader& t, double duration, std::vector<KeyHint
   const bool ik = conversion == Conversion::ik;
   if (ik)
     to.method =
-        IkConversion{.ik_method = ik_methods().optional(t, "ik_method", IkConversion{}.ik_method)};
+        IkConversion{.ik_method = ik_methods().optional(t, "ik_method", IkConversion{}.ik_method),
+                     .interpolation = reference_interpolations().optional(
+                         t, "reference_interpolation", IkConversion{}.interpolation)};
   to.reference_dt = t.number_or("reference_dt", to.reference_dt, Rule::positive());
   // The reference is sampled at round(duration / reference_dt) + 1 times: at least 2.
   if (std::llround(duration / to.reference_dt) < 1)
@@ -301,8 +304,8 @@ TaskToJoints read_to_joints(TableReader& t, double duration, std::vector<KeyHint
     to.method = rr;
   }
   const std::string other = ik ? "ik" : "resolved_rate";
-  for (std::string_view key : {"ik_method", "damping", "k_task"}) {
-    const bool for_ik = key == "ik_method";
+  for (std::string_view key : {"ik_method", "reference_interpolation", "damping", "k_task"}) {
+    const bool for_ik = key == "ik_method" || key == "reference_interpolation";
     if (for_ik != ik)
       hints.push_back(
           {key, "only used with conversion = " + in_quotes(for_ik ? "ik" : "resolved_rate") +

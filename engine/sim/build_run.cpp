@@ -126,6 +126,8 @@ std::shared_ptr<const JointReference> convert(const ArmModel& arm, const TaskRef
   ik.method = std::get<IkConversion>(to.method).ik_method;
   IkJointReference r = ik_joint_reference(arm, task, start.q, duration, to.reference_dt, ik);
   health = r.health;
+  if (std::get<IkConversion>(to.method).interpolation == ReferenceInterpolation::cubic)
+    return std::make_shared<SplineJointReference>(r.reference.times(), r.reference.q());
   return std::make_shared<SampledJointReference>(std::move(r.reference));
 }
 

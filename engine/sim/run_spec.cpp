@@ -34,6 +34,8 @@ constexpr std::pair<const char*, TaskType> kTaskTypes[] = {
     {"joint_reaching", TaskType::joint_reaching}};
 constexpr std::pair<const char*, Conversion> kConversions[] = {
     {"ik", Conversion::ik}, {"resolved_rate", Conversion::resolved_rate}};
+constexpr std::pair<const char*, ReferenceInterpolation> kReferenceInterpolations[] = {
+    {"linear", ReferenceInterpolation::linear}, {"cubic", ReferenceInterpolation::cubic}};
 constexpr std::pair<const char*, Interpolator> kInterpolators[] = {
     {"linear", Interpolator::linear},
     {"cubic_spline", Interpolator::cubic_spline},
@@ -67,6 +69,12 @@ const char* to_string(Conversion c) {
 }
 Conversion parse_conversion(std::string_view name) {
   return parse_enum(name, "conversion", kConversions);
+}
+const char* to_string(ReferenceInterpolation i) {
+  return enum_name(i, kReferenceInterpolations);
+}
+ReferenceInterpolation parse_reference_interpolation(std::string_view name) {
+  return parse_enum(name, "reference interpolation", kReferenceInterpolations);
 }
 const char* to_string(Interpolator i) {
   return enum_name(i, kInterpolators);

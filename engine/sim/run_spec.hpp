@@ -29,9 +29,21 @@ namespace skelarm {
 // ---------------------------------------------------------------------------------------------
 // Task space → joint space
 
+/// How the joint reference is read between the IK samples reference_dt apart.
+enum class ReferenceInterpolation {
+  linear,  ///< q, q̇ (numpy.gradient), q̈ each linear between samples (the reference's way)
+  cubic    ///< the C² not-a-knot cubic spline through the q samples, q̇ and q̈ its derivatives
+};
+/// The name a scenario file uses ("linear", "cubic").
+const char* to_string(ReferenceInterpolation i);
+/// Inverse of to_string; throws std::invalid_argument listing the valid names.
+ReferenceInterpolation parse_reference_interpolation(std::string_view name);
+
 /// Conversion by inverse kinematics at every reference sample.
 struct IkConversion {
   IkMethod ik_method{IkMethod::lm_sugihara};  ///< the IK step rule
+  /// Between the samples: linear (default, as the reference implementation) or cubic.
+  ReferenceInterpolation interpolation{ReferenceInterpolation::linear};
   bool operator==(const IkConversion&) const = default;
 };
 

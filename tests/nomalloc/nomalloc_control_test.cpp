@@ -20,6 +20,7 @@
 #include "engine/model/ik.hpp"
 #include "engine/plan/fk_reference.hpp"
 #include "engine/plan/reference.hpp"
+#include "engine/plan/spline.hpp"
 #include "engine/plan/trajectory.hpp"
 #include "engine/sim/simulate.hpp"
 #include "support/skip.hpp"
@@ -184,6 +185,9 @@ TEST_CASE("task references sample without allocating", "[nomalloc][reference]") 
         {0.0, 0.1, 0.3}, (Eigen::MatrixX2d(3, 2) << 0.3, 0.1, 0.4, 0.2, 0.2, 0.5).finished());
     const skelarm::PointToPointTaskReference line({0.3, 0.1}, {0.1, 0.4}, 0.5,
                                                   skelarm::Schedule::minimum_jerk);
+    // reference_interpolation = "cubic": the spline through a converted reference's samples.
+    const skelarm::SplineJointReference cubic({0.0, 0.1, 0.2, 0.3, 0.5},
+                                              Eigen::MatrixXd::Random(5, n));
     Eigen::VectorXd q(n), dq(n), ddq(n);
     const skelarm::TaskSample before = fk.sample(0.13);  // any first-use set-up happens here
     skelarm::TaskSample s;
@@ -199,6 +203,8 @@ TEST_CASE("task references sample without allocating", "[nomalloc][reference]") 
         s = line.sample(t);
         keep(s);
         joints->sample(t, q, dq, ddq);
+        keep(q);
+        cubic.sample(t, q, dq, ddq);
         keep(q);
       }
       s = fk.sample(0.13);

@@ -140,3 +140,26 @@ TEST_CASE("write_report: metrics.json, junit.xml and report.html of one computat
   CHECK_THAT(read_text(dir / "report.html"), Catch::Contains("<!DOCTYPE html>"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("reference_note: why the joint error ripples, for a linear IK reference only",
+          "[products]") {
+  Scenario s = reach();
+  auto& to = std::get<ReachingTaskSpec>(s.task.settings).to_joints;
+  CHECK(report::reference_note_for(s.task, 0.001) ==
+        "The reference is interpolated linearly between samples reference_dt = 0.02 s apart (the "
+        "simulation step is 0.001 s): the ripple in the joint error comes from that; "
+        "reference_interpolation = \"cubic\" removes it.");
+  CHECK(report::reference_note_for(s.task, 0.02).empty());  // a sample every step: no ripple
+  std::get<IkConversion>(to.method).interpolation = ReferenceInterpolation::cubic;
+  CHECK(report::reference_note_for(s.task, 0.001).empty());
+  to.method = ResolvedRateConversion{};
+  CHECK(report::reference_note_for(s.task, 0.001).empty());
+  s.task.settings = JointReachingTaskSpec{.q_target_deg = {10.0, 20.0}};
+  CHECK(report::reference_note_for(s.task, 0.001).empty());
+  // run_facts carries it for the scenario's own step.
+  const Scenario r = reach();
+  const Simulated sim = simulate(r);
+  CHECK(report::run_facts(r, sim.built, sim.run.log).reference_note ==
+        report::reference_note_for(r.task, r.simulator.dt));
+  CHECK_FALSE(report::run_facts(r, sim.built, sim.run.log).reference_note.empty());
+}

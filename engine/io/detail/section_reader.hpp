@@ -114,6 +114,12 @@ inline const EnumKey<Conversion>& conversions() {
       [](Conversion e) { return std::string_view(to_string(e)); }, &parse_conversion);
   return k;
 }
+inline const EnumKey<ReferenceInterpolation>& reference_interpolations() {
+  static const EnumKey<ReferenceInterpolation> k = enum_key<ReferenceInterpolation>(
+      [](ReferenceInterpolation e) { return std::string_view(to_string(e)); },
+      &parse_reference_interpolation);
+  return k;
+}
 inline const EnumKey<Interpolator>& interpolators() {
   static const EnumKey<Interpolator> k = enum_key<Interpolator>(
       [](Interpolator e) { return std::string_view(to_string(e)); }, &parse_interpolator);
@@ -244,8 +250,8 @@ struct FileKeys<AdaptiveShapingSettings> {
 };
 
 /// The keys of a task-space task's conversion to joint space (TaskToJoints).
-constexpr std::string_view kConversionKeys[] = {"conversion", "ik_method", "reference_dt",
-                                                "damping", "k_task"};
+constexpr std::string_view kConversionKeys[] = {
+    "conversion", "ik_method", "reference_dt", "reference_interpolation", "damping", "k_task"};
 
 template <class T>
 concept ConvertsToJoints = requires(T t) {

@@ -576,6 +576,21 @@ TEST_CASE("located errors: [task] by type", "[io][scenario]") {
        "bad.toml:15:10: task.k_task: expected a number >= 0, got -1"},
       {with_task("type = \"reaching\"\ntarget = [1, 2]\nreference_dt = 0\n"),
        "bad.toml:14:16: task.reference_dt: expected a number > 0, got 0"},
+      // reference_interpolation
+      {with_task("type = \"reaching\"\ntarget = [1, 2]\nreference_interpolation = \"spline\"\n"),
+       "bad.toml:14:27: task.reference_interpolation: unknown reference interpolation 'spline' "
+       "(expected one of linear, cubic)"},
+      {with_task("type = \"reaching\"\ntarget = [1, 2]\nreference_interpolation = 3\n"),
+       "bad.toml:14:27: task.reference_interpolation: expected one of \"linear\", \"cubic\", got "
+       "3"},
+      {with_task("type = \"reaching\"\ntarget = [1, 2]\nconversion = \"resolved_rate\"\n"
+                 "reference_interpolation = \"cubic\"\n"),
+       "bad.toml:15:27: task.reference_interpolation: only used with conversion = \"ik\", not "
+       "\"resolved_rate\""},
+      {with_task("type = \"joint_reaching\"\nq_target = [1, 2]\nreference_interpolation = "
+                 "\"cubic\"\n"),
+       "bad.toml:14:27: task.reference_interpolation: not used by task type \"joint_reaching\" "
+       "(it is a key of: reaching, multi_target_reaching, periodic_curve, trajectory_tracking)"},
   });
 }
 

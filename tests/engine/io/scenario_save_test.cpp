@@ -260,6 +260,11 @@ TEST_CASE("round trip: hand-built scenarios covering every field", "[io][scenari
       }
       task.to_joints.method = skelarm::IkConversion{skelarm::IkMethod::pseudoinverse};
       check_round_trip(s);
+      task.to_joints.method =
+          skelarm::IkConversion{.ik_method = skelarm::IkMethod::lm,
+                                .interpolation = skelarm::ReferenceInterpolation::cubic};
+      CHECK(save_scenario(s).find("\nreference_interpolation = \"cubic\"\n") != std::string::npos);
+      check_round_trip(s);
       task.to_joints.method = skelarm::ResolvedRateConversion{.damping = 2e-3, .k_task = 10.0};
       task.to_joints.reference_dt = 0.002;
       check_round_trip(s);
