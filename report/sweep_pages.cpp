@@ -1,6 +1,7 @@
 /// @file summary.md and index.html of a sweep (sweep_summary.hpp), with the sweep plots drawn as
 /// inline SVG: each thresholded metric against the first swept parameter (a line per value of
-/// the second) with the threshold, and for random (Monte-Carlo) axes its histogram with the
+/// the second) with the threshold, a heat map for each pair of swept parameters of a grid
+/// (failing cells hatched), and for random (Monte-Carlo) axes its histogram with the
 /// 5/50/95 % quantiles.
 
 #include <algorithm>
@@ -164,6 +165,142 @@ std::string histogram(const std::string& metric, const Json& bound,
                          format_readable(q95) + "; red: the threshold");
 }
 
+/// A colour on the viridis ramp (perceptually uniform, lightness rising with t in [0, 1]),
+/// linear between five of its published anchor colours.
+std::string ramp_colour(double t) {
+  static constexpr int anchors[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(t));
+  const double w = t - i;
+  char buf[8];
+  int c[3];
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<int>(std::lround(anchors[i][k] + (anchors[i + 1][k] - anchors[i][k]) * w));
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
+  return buf;
+}
+
+/// The distinct values of one swept key, numbers in numeric order, other values after them.
+std::vector<Json> distinct_values(const std::vector<Json>& values, const std::string& key) {
+  std::vector<Json> out;
+  for (const Json& v : values)
+    if (const Json& x = v.value(key, Json(nullptr)); !x.is_null()) out.push_back(x);
+  const auto less = [](const Json& a, const Json& b) {
+    if (a.is_number() != b.is_number()) return a.is_number();
+    return a.is_number() ? a.get<double>() < b.get<double>() : a.dump() < b.dump();
+  };
+  std::sort(out.begin(), out.end(), less);
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+/// One heat-map cell: the worst (largest, thresholds being inclusive maxima) value of the
+/// runs at this pair, and whether any of them failed the metric's threshold.
+struct Cell {
+  std::optional<double> worst;
+  bool failed{false};
+};
+
+constexpr double kCell = 36, kLegend = 70;
+
+std::string svg_text(double x, double y, const std::string& t, const char* anchor) {
+  return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"11\" text-anchor=\"" +
+         anchor + "\">" + escape(t, Markup::html) + "</text>";
+}
+
+/// The vertical colour legend right of the cells: the ramp from `lo` (bottom) to `hi` (top).
+std::string ramp_legend(double x, double top, double height, double lo, double hi, int id) {
+  std::string out = "<defs><linearGradient id=\"ramp-" + std::to_string(id) +
+                    "\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
+  for (int k = 0; k <= 4; ++k)
+    out += "<stop offset=\"" + num(k * 25.0) + "%\" stop-color=\"" + ramp_colour(k / 4.0) + "\"/>";
+  out += "</linearGradient></defs><rect x=\"" + num(x) + "\" y=\"" + num(top) +
+         "\" width=\"12\" height=\"" + num(height) + "\" fill=\"url(#ramp-" + std::to_string(id) +
+         ")\"/>";
+  return out + svg_text(x + 16, top + 10, format_readable(hi), "start") +
+         svg_text(x + 16, top + height, format_readable(lo), "start");
+}
+
+/// metric over the pairs of two swept keys: a cell per pair coloured on the ramp, the cells
+/// whose runs failed the threshold hatched and outlined in red.
+std::string heat_map(const std::string& metric, const Json& bound, const std::string& a_key,
+                     const std::string& b_key, const std::vector<Json>& values,
+                     const std::vector<Json>& thresholded, const std::vector<bool>& failed,
+                     int id) {
+  const std::vector<Json> as = distinct_values(values, a_key), bs = distinct_values(values, b_key);
+  if (as.empty() || bs.empty()) return "";
+  std::vector<Cell> cells(as.size() * bs.size());
+  const auto index_of = [](const std::vector<Json>& axis, const Json& v) {
+    return static_cast<std::size_t>(std::find(axis.begin(), axis.end(), v) - axis.begin());
+  };
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    const auto y = number(thresholded[r].value(metric, Json(nullptr)));
+    const Json &a = values[r].value(a_key, Json(nullptr)),
+               &b = values[r].value(b_key, Json(nullptr));
+    if (!y || a.is_null() || b.is_null()) continue;
+    Cell& c = cells[index_of(bs, b) * as.size() + index_of(as, a)];
+    c.worst = c.worst ? std::max(*c.worst, *y) : *y;
+    c.failed = c.failed || failed[r];
+  }
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Cell& c : cells)
+    if (c.worst) lo = std::min(lo, *c.worst), hi = std::max(hi, *c.worst);
+  if (!(hi >= lo)) return "";
+  const double left = kLeft + 36, width = kCell * as.size(), height = kCell * bs.size();
+  const double total_w = left + width + kLegend, total_h = kTop + height + kBottom;
+  const std::string title = metric + " over " + a_key + " and " + b_key;
+  const std::string hatch = "hatch-" + std::to_string(id);
+  std::string out = "<figure><svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(total_w) +
+                    "\" height=\"" + num(total_h) + "\" role=\"img\" aria-label=\"" +
+                    escape(title, Markup::html) + "\"><defs><pattern id=\"" + hatch +
+                    "\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+                    "patternTransform=\"rotate(45)\"><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" "
+                    "stroke=\"#d62728\" stroke-width=\"2\"/></pattern></defs>";
+  for (std::size_t j = 0; j < bs.size(); ++j)
+    for (std::size_t i = 0; i < as.size(); ++i) {
+      const Cell& c = cells[j * as.size() + i];
+      // The first value of b at the bottom, as on a plot's y axis.
+      const double x = left + kCell * i, y = kTop + kCell * (bs.size() - 1 - j);
+      const std::string at = "x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(kCell - 1) +
+                             "\" height=\"" + num(kCell - 1) + "\"";
+      if (!c.worst) {
+        out += "<rect class=\"cell empty\" " + at + " fill=\"#eeeeee\"/>";
+        continue;
+      }
+      const double t = hi > lo ? (*c.worst - lo) / (hi - lo) : 0.5;
+      out += "<rect class=\"cell" + std::string(c.failed ? " failed" : "") + "\" " + at +
+             " fill=\"" + ramp_colour(t) + "\"" +
+             (c.failed ? " stroke=\"#d62728\" stroke-width=\"2\"" : "") + "><title>" +
+             escape(a_key + " = " + as[i].dump() + ", " + b_key + " = " + bs[j].dump() + ": " +
+                        format_readable(*c.worst),
+                    Markup::html) +
+             "</title></rect>";
+      if (c.failed) out += "<rect " + at + " fill=\"url(#" + hatch + ")\"/>";
+    }
+  for (std::size_t i = 0; i < as.size(); ++i)
+    out += svg_text(left + kCell * (i + 0.5), kTop + height + 14, as[i].dump(), "middle");
+  for (std::size_t j = 0; j < bs.size(); ++j)
+    out += svg_text(left - 4, kTop + kCell * (bs.size() - j - 0.5) + 4, bs[j].dump(), "end");
+  out += svg_text(left + width / 2, total_h - 8, a_key, "middle");
+  out += "<text transform=\"translate(14," + num(kTop + height / 2) +
+         ") rotate(-90)\" font-size=\"11\" text-anchor=\"middle\">" + escape(b_key, Markup::html) +
+         "</text>";
+  out += ramp_legend(left + width + 12, kTop, height, lo, hi, id);
+  if (bound.is_number() && bound.get<double>() >= lo && bound.get<double>() <= hi && hi > lo) {
+    // The threshold on the legend's scale.
+    const double y = kTop + height * (hi - bound.get<double>()) / (hi - lo);
+    out += "<line x1=\"" + num(left + width + 8) + "\" x2=\"" + num(left + width + 28) +
+           "\" y1=\"" + num(y) + "\" y2=\"" + num(y) + "\" stroke=\"#d62728\" stroke-width=\"2\"/>";
+  }
+  const std::string threshold =
+      bound.is_number() ? metric + " <= " + format_readable(bound.get<double>()) : "";
+  return out + svg_close(title + "; colour: the worst (largest) value of the runs at each pair" +
+                         (threshold.empty()
+                              ? ""
+                              : "; hatched, outlined in red: a run there fails " + threshold));
+}
+
 }  // namespace
 
 std::string SweepSummary::plots_html() const {
@@ -176,12 +313,23 @@ std::string SweepSummary::plots_html() const {
     else
       random = true;
   }
+  // A heat map for every pair of deterministic axes of a grid (a zip pairs the values, so it
+  // fills only a diagonal), each cell the worst value over the further axes.
+  const bool grid = header_.value("mode", "grid") != "zip";
   std::string out;
+  int plot_id = 0;
   for (const auto& [metric, b] : bounds_.items()) {
     const Json bound = b.value("bound", Json(nullptr));
     if (!keys.empty())
       out +=
           line_plot(metric, bound, keys[0], keys.size() > 1 ? keys[1] : "", values_, thresholded_);
+    std::vector<bool> failed(rows_.size(), false);
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+      for (const Failure& f : failures_of_[r])
+        failed[r] = failed[r] || f.metric == metric;
+    for (std::size_t i = 0; grid && i < keys.size(); ++i)
+      for (std::size_t j = i + 1; j < keys.size(); ++j)
+        out += heat_map(metric, bound, keys[i], keys[j], values_, thresholded_, failed, plot_id++);
     if (random) out += histogram(metric, bound, thresholded_);
   }
   return out.empty() ? "" : "<section id=\"plots\"><h2>Sweep plots</h2>\n" + out + "</section>\n";

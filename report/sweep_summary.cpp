@@ -179,12 +179,21 @@ std::string SweepSummary::summary_json() const {
 }
 
 std::string SweepSummary::junit_xml() const {
+  // A run missing from the shards (merged with --allow-missing) is a failed test case of its
+  // own: the sweep did not pass, as summary.json's "passed" says.
+  const std::size_t missing = missing_.size();
+  const std::string scenario = header_.value("scenario", "");
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"" +
-                    escape(header_.value("scenario", "") + " sweep", Markup::xml_attribute) +
-                    "\" tests=\"" + std::to_string(tests_) + "\" failures=\"" +
-                    std::to_string(failures_) + "\" errors=\"0\" time=\"0\">\n";
+                    escape(scenario + " sweep", Markup::xml_attribute) + "\" tests=\"" +
+                    std::to_string(tests_ + missing) + "\" failures=\"" +
+                    std::to_string(failures_ + missing) + "\" errors=\"0\" time=\"0\">\n";
   for (const std::string& s : suites_)
     out += s;
+  for (const std::string& m : missing_)
+    out += "  <testsuite name=\"" + escape(m, Markup::xml_attribute) +
+           "\" tests=\"1\" failures=\"1\" errors=\"0\" skipped=\"0\" time=\"0\">\n" +
+           testcase(scenario + "." + m, "run completes", "missing from the shards") +
+           "  </testsuite>\n";
   return out + "</testsuites>\n";
 }
 

@@ -55,7 +55,7 @@ TEST_CASE("a sweep summary lists values, verdicts and failures without wall time
         std::string::npos);
   CHECK(md.find("- kp-2 (index 2)") != std::string::npos);
   const std::string junit = s.junit_xml();
-  CHECK(junit.find("tests=\"4\" failures=\"1\"") != std::string::npos);
+  CHECK(junit.find("tests=\"5\" failures=\"2\"") != std::string::npos);  // with the missing run
   CHECK(junit.find("<failure message=\"endpoint.final_error too large\"/>") != std::string::npos);
   const std::string html = s.index_html();
   CHECK(html.find("<a href=\"kp-1/report.html\">kp-1</a>: controller.kp = 200") !=
@@ -79,4 +79,143 @@ TEST_CASE("a Monte-Carlo sweep is plotted as a histogram with its quantiles", "[
   CHECK(html.find("endpoint.final_error over 101 runs: 5 % 0.005, median 0.05, 95 % 0.095") !=
         std::string::npos);
   CHECK(html.find("against controller.kp") == std::string::npos);
+}
+
+namespace {
+
+/// The fill colours of the heat map's value cells, in document order.
+std::vector<std::string> cell_fills(const std::string& html) {
+  std::vector<std::string> out;
+  for (std::size_t at = html.find("<rect class=\"cell"); at != std::string::npos;
+       at = html.find("<rect class=\"cell", at + 1)) {
+    const std::size_t fill = html.find("fill=\"#", at);
+    out.push_back(html.substr(fill + 6, 7));
+  }
+  return out;
+}
+
+/// Relative luminance (sRGB weights, no gamma) of a "#rrggbb" colour.
+double luminance(const std::string& hex) {
+  const auto channel = [&](int k) { return std::stoi(hex.substr(1 + 2 * k, 2), nullptr, 16); };
+  return 0.2126 * channel(0) + 0.7152 * channel(1) + 0.0722 * channel(2);
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("two swept parameters are drawn as a heat map with failing cells marked",
+          "[report][sweep]") {
+  Json h{{"scenario", "reach"},
+         {"mode", "grid"},
+         {"axes",
+          {{{"key", "controller.kp"}, {"kind", "list"}},
+           {{"key", "controller.kd"}, {"kind", "range"}}}}};
+  report::SweepSummary s(h, 12);
+  // kp in {100, 200, 400} × kd in {10, 20, 30, 40}; the error is kp·kd / 10 000.
+  std::size_t i = 0;
+  for (const int kd : {10, 20, 30, 40})
+    for (const int kp : {100, 200, 400}) {
+      const double e = 0.001 * kp * kd / 10.0;  // 0.1 … 1.6; > 0.5 fails
+      s.add({.index = i,
+             .name = "run-" + std::to_string(i),
+             .values = {{"controller.kp", kp}, {"controller.kd", kd}},
+             .folder = "r",
+             .exit_code = 0,
+             .passed = e <= 0.5},
+            metrics_with(e));
+      ++i;
+    }
+  const std::string html = s.index_html();
+  CHECK(html.find("endpoint.final_error over controller.kp and controller.kd") !=
+        std::string::npos);
+  CHECK(count_of(html, "<rect class=\"cell") == 12);
+  // Failing cells (e > 0.5): kp=400 with kd >= 20, kp=200 with kd >= 30 → 5 cells.
+  CHECK(count_of(html, "<rect class=\"cell failed\"") == 5);
+  CHECK(count_of(html, "fill=\"url(#hatch-0)\"") == 5);
+  CHECK(html.find("a run there fails endpoint.final_error &lt;= 0.5") != std::string::npos);
+  CHECK(html.find("linearGradient id=\"ramp-0\"") != std::string::npos);  // the legend
+  // Colours rise in lightness with the value: order the cells by their value and compare.
+  const std::vector<std::string> fills = cell_fills(html);
+  REQUIRE(fills.size() == 12);
+  std::vector<std::pair<double, double>> value_and_luminance;
+  std::size_t k = 0;
+  for (const int kd : {10, 20, 30, 40})  // the cells are written row by row, kd rising
+    for (const int kp : {100, 200, 400})
+      value_and_luminance.emplace_back(kp * kd, luminance(fills[k++]));
+  std::sort(value_and_luminance.begin(), value_and_luminance.end());
+  for (std::size_t j = 1; j < value_and_luminance.size(); ++j) {
+    INFO(j);
+    if (value_and_luminance[j].first > value_and_luminance[j - 1].first)
+      CHECK(value_and_luminance[j].second > value_and_luminance[j - 1].second);
+    else
+      CHECK(value_and_luminance[j].second == value_and_luminance[j - 1].second);
+  }
+}
+
+TEST_CASE("three swept parameters give a heat map per pair, each cell the worst value",
+          "[report][sweep]") {
+  Json h{{"scenario", "reach"},
+         {"axes",
+          {{{"key", "a"}, {"kind", "list"}},
+           {{"key", "b"}, {"kind", "list"}},
+           {{"key", "c"}, {"kind", "list"}}}}};
+  report::SweepSummary s(h, 8);
+  std::size_t i = 0;
+  for (const int a : {1, 2})
+    for (const int b : {1, 2})
+      for (const int c : {1, 2}) {
+        const double e = (a == 2 && b == 2 && c == 2) ? 0.9 : 0.1;
+        s.add({.index = i,
+               .name = "r" + std::to_string(i),
+               .values = {{"a", a}, {"b", b}, {"c", c}},
+               .folder = "r",
+               .exit_code = 0,
+               .passed = e <= 0.5},
+              metrics_with(e));
+        ++i;
+      }
+  const std::string html = s.index_html();
+  for (const char* title : {"over a and b", "over a and c", "over b and c"})
+    CHECK(html.find(title) != std::string::npos);
+  CHECK(count_of(html, "<rect class=\"cell") == 12);          // three 2 × 2 maps
+  CHECK(count_of(html, "<rect class=\"cell failed\"") == 3);  // the (2, 2) cell of each
+  CHECK(html.find(": 0.9</title>") != std::string::npos);     // the worst value, not a mean
+  // A zip pairs the values: no heat map.
+  h["mode"] = "zip";
+  report::SweepSummary z(h, 1);
+  z.add({.index = 0,
+         .name = "r",
+         .values = {{"a", 1}, {"b", 1}, {"c", 1}},
+         .folder = "r",
+         .exit_code = 0,
+         .passed = true},
+        metrics_with(0.1));
+  CHECK(z.index_html().find("<rect class=\"cell") == std::string::npos);
+}
+
+TEST_CASE("a run missing from the shards is a failed JUnit test case of its own",
+          "[report][sweep]") {
+  report::SweepSummary s(header("list"), 2);
+  s.add({.index = 0,
+         .name = "kp-0",
+         .values = {{"controller.kp", 100}},
+         .folder = "kp-0",
+         .exit_code = 0,
+         .passed = true},
+        metrics_with(0.25));
+  s.add_missing("kp-1 (index 1)");
+  const std::string junit = s.junit_xml();
+  CHECK(junit.find("tests=\"3\" failures=\"1\"") != std::string::npos);
+  CHECK(junit.find("<testsuite name=\"kp-1 (index 1)\" tests=\"1\" failures=\"1\"") !=
+        std::string::npos);
+  CHECK(junit.find("classname=\"reach.kp-1 (index 1)\" name=\"run completes\"") !=
+        std::string::npos);
+  CHECK(junit.find("<failure message=\"missing from the shards\"/>") != std::string::npos);
+  CHECK(s.summary_md().find("## Missing runs\n\n- kp-1 (index 1)") != std::string::npos);
 }
