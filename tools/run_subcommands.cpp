@@ -32,6 +32,7 @@
 #include "render/render_run.hpp"
 #include "report/batch.hpp"
 #include "run_command.hpp"
+#include "run_pool.hpp"
 #include "sweep_command.hpp"
 
 namespace skelarm::cli {
@@ -360,9 +361,7 @@ struct BatchResults {
 
 /// Concurrent jobs: --jobs (default one per core), at most one per job.
 unsigned batch_workers(int jobs_option, std::size_t jobs) {
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(std::max<std::size_t>(
-      1, std::min<std::size_t>(jobs_option > 0 ? static_cast<unsigned>(jobs_option) : hw, jobs)));
+  return pool_workers(jobs_option, jobs, std::thread::hardware_concurrency());
 }
 
 /// The order the jobs start in: longest first by their estimated cost with the command line's
@@ -386,38 +385,31 @@ std::vector<std::size_t> batch_order(const std::vector<LoadedScenario>& loaded,
 BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
                        const std::vector<LoadedScenario>& loaded, const ProductOptions& products,
                        const std::vector<std::size_t>& order, unsigned workers) {
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   BatchResults res{.codes = std::vector<int>(jobs.size(), 0),
                    .outcomes = std::vector<RunOutcome>(jobs.size()),
                    .errors = std::vector<std::string>(jobs.size())};
   std::mutex print;
-  auto worker = [&] {
-    for (std::size_t k; interrupt_signal() == 0 && (k = next.fetch_add(1)) < jobs.size();) {
-      const std::size_t i = order[k];
-      RunOptions o;
-      o.out = fs::path(a.out) / jobs[i].folder;
-      o.quiet = true;
-      o.products = products;
-      try {
-        const RunOutcome r = run_and_write(loaded[i], o);
-        res.codes[i] = r.exit_code;
-        res.outcomes[i] = r;
-        std::lock_guard lock(print);
-        ++done;
-        if (!a.quiet || r.exit_code != 0)
-          std::cerr << "[" << done << "/" << jobs.size() << "] " << r.summary << '\n';
-      } catch (...) {
-        const ExitReport failure = exit_report(std::current_exception());
-        res.codes[i] = failure.code;
-        res.errors[i] = failure.message;
-      }
+  const auto job = [&](std::size_t i) {
+    RunOptions o;
+    o.out = fs::path(a.out) / jobs[i].folder;
+    o.quiet = true;
+    o.products = products;
+    try {
+      const RunOutcome r = run_and_write(loaded[i], o);
+      res.codes[i] = r.exit_code;
+      res.outcomes[i] = r;
+      std::lock_guard lock(print);
+      ++done;
+      if (!a.quiet || r.exit_code != 0)
+        std::cerr << "[" << done << "/" << jobs.size() << "] " << r.summary << '\n';
+    } catch (...) {
+      const ExitReport failure = exit_report(std::current_exception());
+      res.codes[i] = failure.code;
+      res.errors[i] = failure.message;
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < workers; ++w)
-    pool.emplace_back(worker);
-  for (std::thread& t : pool)
-    t.join();
+  run_pool(order, workers, job, [] { return interrupt_signal() != 0; });
   return res;
 }
 

@@ -13,14 +13,18 @@
 #include <thread>
 #include <vector>
 
+#include "batch_schedule.hpp"
 #include "cli_values.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_file.hpp"
 #include "engine/io/output_folder.hpp"
 #include "engine/io/sweep.hpp"
 #include "merge_command.hpp"
+#include "render/render_run.hpp"
 #include "report/sha256.hpp"
+#include "report/sweep_manifest.hpp"
 #include "run_command.hpp"
+#include "run_pool.hpp"
 #include "sweep_shard.hpp"
 
 namespace skelarm::cli {
@@ -126,22 +130,37 @@ struct ShardResult {
   bool interrupted{false};
 };
 
-void run_one(const io::Sweep& w, const SweepArgs& a, const fs::path& out, ShardResult& res,
-             std::size_t k) {
+void run_one(const io::Sweep& w, const SweepArgs& a, const fs::path& out, const RunOptions& base,
+             ShardResult& res, std::size_t k, std::mutex& print) {
   LoadedScenario loaded{.scenario = w.scenario(res.runs[k]),
                         .directory = fs::path(a.scenario).parent_path().empty()
                                          ? fs::path(".")
                                          : fs::path(a.scenario).parent_path(),
                         .source = a.scenario};
-  RunOptions o;
+  RunOptions o = base;
   o.out = out / res.runs[k].name;
-  o.quiet = true;
-  o.products.render = !a.no_render;
   const RunOutcome r = run_and_write(loaded, o);
   res.codes[k] = r.exit_code;
   res.passed[k] = r.passed;
+  std::lock_guard lock(print);
   if (!a.quiet || r.exit_code != 0)
     std::cerr << "[" << res.runs[k].name << "] " << r.summary << '\n';
+}
+
+/// The order the shard's runs start in: longest first by the estimated cost of each run's
+/// scenario (a swept duration, step or MPC horizon changes it), the given order among equals.
+std::vector<std::size_t> shard_order(const io::Sweep& w, const ShardResult& res, bool render) {
+  std::vector<double> costs;
+  costs.reserve(res.runs.size());
+  for (const io::SweepRun& run : res.runs) {
+    const Scenario s = w.scenario(run);
+    costs.push_back(estimated_job_cost(s, {.render = render,
+                                           .frames = s.render.frames,
+                                           .fps = s.render.fps,
+                                           .width = s.render.width,
+                                           .height = s.render.height}));
+  }
+  return longest_first(costs);
 }
 
 ShardResult run_shard(const io::Sweep& w, const SweepArgs& a, const Shard& s, const fs::path& out) {
@@ -151,33 +170,33 @@ ShardResult run_shard(const io::Sweep& w, const SweepArgs& a, const Shard& s, co
   res.codes.assign(res.runs.size(), 0);
   res.passed.assign(res.runs.size(), false);
   res.errors.assign(res.runs.size(), "");
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers =
-      std::min<std::size_t>(a.jobs > 0 ? static_cast<std::size_t>(a.jobs) : hw, res.runs.size());
-  std::atomic<std::size_t> next{0};
+  // The pool and the thread budget of batch: llvmpipe's one rasteriser gets the cores, each
+  // concurrent run its share of them for PNG encoders.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned workers = pool_workers(a.jobs, res.runs.size(), cores);
+  const JobThreads threads = job_threads(cores, workers);
+  RunOptions base;
+  base.quiet = true;
+  base.products.render = !a.no_render;
+  base.products.encoder_threads = threads.encoder;
+  if (base.products.render) render::limit_gl_threads(threads.raster);
   std::atomic<bool> stop{false};
   std::mutex print;
-  auto worker = [&] {
-    for (std::size_t k;
-         !stop && interrupt_signal() == 0 && (k = next.fetch_add(1)) < res.runs.size();) {
-      try {
-        run_one(w, a, out, res, k);
-      } catch (const Interrupted&) {
-        stop = true;
-      } catch (const OutputError& e) {
-        res.codes[k] = 3;
-        res.errors[k] = e.what();
-      } catch (const std::exception& e) {
-        res.codes[k] = 2;
-        res.errors[k] = e.what();
-      }
+  const auto job = [&](std::size_t k) {
+    try {
+      run_one(w, a, out, base, res, k, print);
+    } catch (const Interrupted&) {
+      stop = true;
+    } catch (const OutputError& e) {
+      res.codes[k] = 3;
+      res.errors[k] = e.what();
+    } catch (const std::exception& e) {
+      res.codes[k] = 2;
+      res.errors[k] = e.what();
     }
   };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < workers; ++t)
-    pool.emplace_back(worker);
-  for (std::thread& t : pool)
-    t.join();
+  run_pool(shard_order(w, res, base.products.render), workers, job,
+           [&] { return stop || interrupt_signal() != 0; });
   res.interrupted = stop || interrupt_signal() != 0;
   return res;
 }
@@ -212,6 +231,33 @@ void write_manifest(const io::Sweep& w, const SweepArgs& a, const Shard& s, cons
   io::write_file_atomically(out / name, doc.dump(1) + "\n", name);
 }
 
+/// Refuse an --out that holds the shard manifests of another sweep, or of this sweep cut into
+/// another shard count: their runs would mix with ours, and a merge would find runs of another
+/// sweep or every run twice. A manifest of this sweep and shard count is a shard being rerun.
+void refuse_other_sweeps(const fs::path& out, const std::string& id, std::size_t count) {
+  for (const fs::path& file : report::find_shard_manifests(out)) {
+    const std::string name = file.filename().string();
+    Json doc = Json::parse(io::read_input_text(file, io::kMaxTextInputBytes, "shard manifest"),
+                           nullptr, false);
+    if (!doc.is_object()) doc = Json::object();  // not one of ours: not this sweep's either
+    const Json id_of = doc.value("sweep_id", Json(nullptr));
+    const std::string other = id_of.is_string() ? id_of.get<std::string>() : "";
+    const Json shard = doc.value("shard", Json::object());
+    const Json count_of = shard.is_object() ? shard.value("count", Json(nullptr)) : Json(nullptr);
+    const std::size_t other_count = count_of.is_number_unsigned() ? count_of.get<std::size_t>() : 0;
+    const std::string where = "sweep: " + out.string() + " holds " + name;
+    if (other != id)
+      throw UsageError(where + " of another sweep (sweep_id " + other.substr(0, 12) +
+                       "…, this one " + id.substr(0, 12) +
+                       "…): give another --out or remove that sweep's folder");
+    if (other_count != count)
+      throw UsageError(where + ": this sweep in " + std::to_string(other_count) + " shards, not " +
+                       std::to_string(count) +
+                       " (merged together, runs would be there twice): give another --out or "
+                       "remove the earlier shards");
+  }
+}
+
 int sweep_command(const SweepArgs& a) {
   const io::Sweep w = io::Sweep::load(
       a.scenario, a.sweep_file.empty() ? std::nullopt : std::optional<fs::path>(a.sweep_file));
@@ -222,6 +268,7 @@ int sweep_command(const SweepArgs& a) {
   if (a.json) throw UsageError("--json is for --list");
   const fs::path out =
       a.out.empty() ? fs::path("out") / (w.base().name + "-sweep") : fs::path(a.out);
+  refuse_other_sweeps(out, sweep_id(a), s.count);
   const fs::path claimed = io::claim_folder(out, io::FolderKind::batch);
   const ShardResult res = run_shard(w, a, s, claimed);
   // A signal keeps the runs that landed and writes no manifest (the shard is to be rerun).

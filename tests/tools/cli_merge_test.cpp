@@ -109,7 +109,11 @@ TEST_CASE("merge reports duplicate runs by name and refuses shards of another sw
   const fs::path dir = s.parent_path();
   run_shard(s, "0/2", "sharded");
   run_shard(s, "1/2", "sharded");
-  run_shard(s, "0/3", "sharded");  // runs 0 and 3 a second time
+  // Shard 0/3 (runs 0 and 3 a second time), copied in: sweep itself refuses to write another
+  // shard count into the folder (cli_sweep_test.cpp).
+  run_shard(s, "0/3", "third");
+  fs::copy(dir / "third", dir / "sharded",
+           fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   const auto dup =
       test::run_skelarm({"merge", "sharded", "--out", "merged", "--allow-missing"}, dir);
   CHECK(dup.exit_code == 1);

@@ -157,3 +157,40 @@ TEST_CASE("the example sweep files expand, and run points a [sweep] to sweep", "
                         Catch::Contains("skelarm sweep FILE"));
   CHECK_FALSE(fs::exists(s.parent_path() / "o"));
 }
+
+TEST_CASE("sweep refuses a folder holding the shards of another sweep or shard count",
+          "[cli][sweep]") {
+  const fs::path dir = test::fresh_dir("sweep_foreign_out");
+  const fs::path s = dir / "two.toml", other = dir / "other.toml";
+  const std::string reach = test::read_text(test::scenario_path("reach.toml"));
+  std::ofstream(s) << reach << "\n[sweep]\n\"controller.kp\" = [100, 200]\n";
+  std::ofstream(other) << reach << "\n[sweep]\n\"controller.kp\" = [100, 300]\n";
+  const auto sweep = [&](const fs::path& file, const char* shard) {
+    return test::run_skelarm(
+        {"sweep", file.string(), "--no-render", "--quiet", "--out", "o", "--shard", shard}, dir);
+  };
+  const auto first = sweep(s, "0/2");
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  const auto listing = [&] {
+    std::set<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "o"))
+      names.insert(e.path().string() + " " +
+                   std::to_string(fs::last_write_time(e.path()).time_since_epoch().count()));
+    return names;
+  };
+  const std::set<std::string> before = listing();
+  // The same sweep in another shard count: its runs would be there twice.
+  const auto recut = sweep(s, "0/3");
+  CHECK(recut.exit_code == 2);
+  CHECK_THAT(recut.err, Catch::Contains("holds shard-0-of-2.json: this sweep in 2 shards, not 3"));
+  // Another sweep: refused, naming the manifest.
+  const auto foreign = sweep(other, "0/2");
+  CHECK(foreign.exit_code == 2);
+  CHECK_THAT(foreign.err, Catch::Contains("holds shard-0-of-2.json of another sweep"));
+  CHECK(listing() == before);  // nothing written
+  // The same shard again (a rerun) and the other shard of the same sweep are fine.
+  CHECK(sweep(s, "0/2").exit_code == 0);
+  CHECK(sweep(s, "1/2").exit_code == 0);
+  CHECK(fs::exists(dir / "o/shard-1-of-2.json"));
+}
