@@ -100,6 +100,17 @@ double luminance(const std::string& hex) {
   return 0.2126 * channel(0) + 0.7152 * channel(1) + 0.0722 * channel(2);
 }
 
+/// Add run `index` with the swept `values` and endpoint.final_error = `error` (<= 0.5 passes).
+void add_run(report::SweepSummary& s, std::size_t index, Json values, double error) {
+  s.add({.index = index,
+         .name = "run-" + std::to_string(index),
+         .values = std::move(values),
+         .folder = "r",
+         .exit_code = 0,
+         .passed = error <= 0.5},
+        metrics_with(error));
+}
+
 std::size_t count_of(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
@@ -121,15 +132,8 @@ TEST_CASE("two swept parameters are drawn as a heat map with failing cells marke
   std::size_t i = 0;
   for (const int kd : {10, 20, 30, 40})
     for (const int kp : {100, 200, 400}) {
-      const double e = 0.001 * kp * kd / 10.0;  // 0.1 … 1.6; > 0.5 fails
-      s.add({.index = i,
-             .name = "run-" + std::to_string(i),
-             .values = {{"controller.kp", kp}, {"controller.kd", kd}},
-             .folder = "r",
-             .exit_code = 0,
-             .passed = e <= 0.5},
-            metrics_with(e));
-      ++i;
+      // 0.1 … 1.6; > 0.5 fails
+      add_run(s, i++, {{"controller.kp", kp}, {"controller.kd", kd}}, 0.001 * kp * kd / 10.0);
     }
   const std::string html = s.index_html();
   CHECK(html.find("endpoint.final_error over controller.kp and controller.kd") !=
@@ -169,17 +173,8 @@ TEST_CASE("three swept parameters give a heat map per pair, each cell the worst 
   std::size_t i = 0;
   for (const int a : {1, 2})
     for (const int b : {1, 2})
-      for (const int c : {1, 2}) {
-        const double e = (a == 2 && b == 2 && c == 2) ? 0.9 : 0.1;
-        s.add({.index = i,
-               .name = "r" + std::to_string(i),
-               .values = {{"a", a}, {"b", b}, {"c", c}},
-               .folder = "r",
-               .exit_code = 0,
-               .passed = e <= 0.5},
-              metrics_with(e));
-        ++i;
-      }
+      for (const int c : {1, 2})
+        add_run(s, i++, {{"a", a}, {"b", b}, {"c", c}}, a == 2 && b == 2 && c == 2 ? 0.9 : 0.1);
   const std::string html = s.index_html();
   for (const char* title : {"over a and b", "over a and c", "over b and c"})
     CHECK(html.find(title) != std::string::npos);
@@ -188,27 +183,16 @@ TEST_CASE("three swept parameters give a heat map per pair, each cell the worst 
   CHECK(html.find(": 0.9</title>") != std::string::npos);     // the worst value, not a mean
   // A zip pairs the values: no heat map.
   h["mode"] = "zip";
-  report::SweepSummary z(h, 1);
-  z.add({.index = 0,
-         .name = "r",
-         .values = {{"a", 1}, {"b", 1}, {"c", 1}},
-         .folder = "r",
-         .exit_code = 0,
-         .passed = true},
-        metrics_with(0.1));
+  report::SweepSummary z(h, 2);
+  add_run(z, 0, {{"a", 1}, {"b", 1}, {"c", 1}}, 0.1);
+  add_run(z, 1, {{"a", 2}, {"b", 2}, {"c", 2}}, 0.2);
   CHECK(z.index_html().find("<rect class=\"cell") == std::string::npos);
 }
 
 TEST_CASE("a run missing from the shards is a failed JUnit test case of its own",
           "[report][sweep]") {
   report::SweepSummary s(header("list"), 2);
-  s.add({.index = 0,
-         .name = "kp-0",
-         .values = {{"controller.kp", 100}},
-         .folder = "kp-0",
-         .exit_code = 0,
-         .passed = true},
-        metrics_with(0.25));
+  add_run(s, 0, {{"controller.kp", 100}}, 0.25);
   s.add_missing("kp-1 (index 1)");
   const std::string junit = s.junit_xml();
   CHECK(junit.find("tests=\"3\" failures=\"1\"") != std::string::npos);
