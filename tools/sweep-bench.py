@@ -10,11 +10,16 @@
 3. `sweep --jobs 1` against `--jobs 2` (the speed-up on this machine's cores), rendered (reach.toml, frames and
    pictures) and --no-render (reach.toml stretched to 20 s).
 
-Usage: sweep-bench.py SKELARM [REPEAT=5] [K=40] [RENDERED_RUNS=4] [PLAIN_RUNS=8]"""
+The shard overhead is also given as CPU time (user + sys) per run of the whole shard, the runs included: on a busy
+machine the wall times include waiting for a core, and the CPU time bounds the overhead regardless.
+
+Usage: [SWEEP_BENCH_ONLY=list|overhead|speedup] sweep-bench.py SKELARM [REPEAT=5] [K=40] [RENDERED_RUNS=4]
+[PLAIN_RUNS=8]"""
 import json
 import os
 import pathlib
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -35,10 +40,18 @@ def scenario(work, name, sweep, duration=None):
     return path
 
 
-def timed(args, **kw):
-    t0 = time.perf_counter()
+def children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(args, cpu=None, **kw):
+    """Wall time of one command; its CPU time (user + sys) is appended to `cpu` when given."""
+    c0, t0 = children_cpu(), time.perf_counter()
     r = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)
     elapsed = time.perf_counter() - t0
+    if cpu is not None:
+        cpu.append(children_cpu() - c0)
     if r.returncode not in (0, 1):
         raise SystemExit(f"{' '.join(map(str, args))}: exit {r.returncode}")
     return elapsed
@@ -65,14 +78,18 @@ def run_wall(folder):
 
 def overhead(skelarm, work, repeat, k):
     s = scenario(work, "tiny", f'"controller.kp" = {{ from = 100, to = 400, count = {k} }}', duration=0.05)
-    per_run, per_process = [], []
+    per_run, per_process, cpu_per_run = [], [], []
     for i in range(repeat):
         out = work / f"tiny-{i}"
-        start = timed([skelarm, "sweep", s, "--list"])
+        start_cpu, total_cpu = [], []
+        start = timed([skelarm, "sweep", s, "--list"], start_cpu)
         total = timed([skelarm, "sweep", s, "--shard", "0/1", "--jobs", "1", "--no-render", "--quiet",
-                       "--out", out])
+                       "--out", out], total_cpu)
         runs = sum(run_wall(p) for p in out.iterdir() if (p / "metrics.json").exists())
         per_run.append((total - start - runs) / k)
+        # CPU time of everything per run, the runs themselves included: a bound on the overhead
+        # that a busy machine does not inflate (wall time there includes waiting for a core).
+        cpu_per_run.append((total_cpu[0] - start_cpu[0]) / k)
         single = BASE.read_text().replace("duration = 2.0", "duration = 0.05", 1)
         one = work / "one.toml"
         one.write_text(single)
@@ -81,7 +98,8 @@ def overhead(skelarm, work, repeat, k):
         per_process.append(t / k)
         shutil.rmtree(out)
     print(f"shard overhead per run beyond load + simulate (K = {k}, 0.05 s runs): "
-          f"{spread(per_run, 'ms', 1e3, 1)}; one `skelarm run` process per run instead: "
+          f"{spread(per_run, 'ms', 1e3, 1)}; CPU time (user + sys) per run, the run included: "
+          f"{spread(cpu_per_run, 'ms', 1e3, 2)}; one `skelarm run` process per run instead: "
           f"{spread(per_process, 'ms', 1e3, 1)} per run")
 
 
@@ -102,13 +120,18 @@ def speedup(skelarm, work, repeat, runs, render):
 
 
 def main(skelarm, repeat=5, k=40, rendered_runs=4, plain_runs=8):
+    """SWEEP_BENCH_ONLY=list|overhead|speedup runs one of the figures."""
+    only = os.environ.get("SWEEP_BENCH_ONLY", "")
     work = pathlib.Path(tempfile.mkdtemp(prefix="skelarm-sweep-bench."))
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start")
     try:
-        listing(skelarm, work, repeat)
-        overhead(skelarm, work, repeat, k)
-        speedup(skelarm, work, repeat, plain_runs, render=False)
-        speedup(skelarm, work, repeat, rendered_runs, render=True)
+        if only in ("", "list"):
+            listing(skelarm, work, repeat)
+        if only in ("", "overhead"):
+            overhead(skelarm, work, repeat, k)
+        if only in ("", "speedup"):
+            speedup(skelarm, work, repeat, plain_runs, render=False)
+            speedup(skelarm, work, repeat, rendered_runs, render=True)
     finally:
         shutil.rmtree(work)
     print(f"load average {os.getloadavg()[0]:.1f} at the end")
