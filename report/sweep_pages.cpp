@@ -202,7 +202,7 @@ struct Cell {
   bool failed{false};
 };
 
-constexpr double kCell = 36, kLegend = 70;
+constexpr double kCell = 36, kMinCell = 4, kLegend = 70;
 
 std::string svg_text(double x, double y, const std::string& t, const char* anchor) {
   return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"11\" text-anchor=\"" +
@@ -247,7 +247,13 @@ std::string heat_map(const std::string& metric, const Json& bound, const std::st
   for (const Cell& c : cells)
     if (c.worst) lo = std::min(lo, *c.worst), hi = std::max(hi, *c.worst);
   if (!(hi >= lo)) return "";
-  const double left = kLeft + 36, width = kCell * as.size(), height = kCell * bs.size();
+  // Cells of 36 px, smaller for long axes so that a map stays about a line plot's size; then
+  // only every n-th value is labelled.
+  const double cw = std::clamp((kW - kLeft) / as.size(), kMinCell, kCell);
+  const double ch = std::clamp((kH - kTop - kBottom) / bs.size(), kMinCell, kCell);
+  const std::size_t a_step = static_cast<std::size_t>(std::ceil(36.0 / cw));
+  const std::size_t b_step = static_cast<std::size_t>(std::ceil(14.0 / ch));
+  const double left = kLeft + 36, width = cw * as.size(), height = ch * bs.size();
   const double total_w = left + width + kLegend, total_h = kTop + height + kBottom;
   const std::string title = metric + " over " + a_key + " and " + b_key;
   const std::string hatch = "hatch-" + std::to_string(id);
@@ -261,9 +267,10 @@ std::string heat_map(const std::string& metric, const Json& bound, const std::st
     for (std::size_t i = 0; i < as.size(); ++i) {
       const Cell& c = cells[j * as.size() + i];
       // The first value of b at the bottom, as on a plot's y axis.
-      const double x = left + kCell * i, y = kTop + kCell * (bs.size() - 1 - j);
-      const std::string at = "x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(kCell - 1) +
-                             "\" height=\"" + num(kCell - 1) + "\"";
+      const double x = left + cw * i, y = kTop + ch * (bs.size() - 1 - j);
+      const std::string at = "x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" +
+                             num(std::max(1.0, cw - 1)) + "\" height=\"" +
+                             num(std::max(1.0, ch - 1)) + "\"";
       if (!c.worst) {
         out += "<rect class=\"cell empty\" " + at + " fill=\"#eeeeee\"/>";
         continue;
@@ -278,10 +285,10 @@ std::string heat_map(const std::string& metric, const Json& bound, const std::st
              "</title></rect>";
       if (c.failed) out += "<rect " + at + " fill=\"url(#" + hatch + ")\"/>";
     }
-  for (std::size_t i = 0; i < as.size(); ++i)
-    out += svg_text(left + kCell * (i + 0.5), kTop + height + 14, as[i].dump(), "middle");
-  for (std::size_t j = 0; j < bs.size(); ++j)
-    out += svg_text(left - 4, kTop + kCell * (bs.size() - j - 0.5) + 4, bs[j].dump(), "end");
+  for (std::size_t i = 0; i < as.size(); i += a_step)
+    out += svg_text(left + cw * (i + 0.5), kTop + height + 14, as[i].dump(), "middle");
+  for (std::size_t j = 0; j < bs.size(); j += b_step)
+    out += svg_text(left - 4, kTop + ch * (bs.size() - j - 0.5) + 4, bs[j].dump(), "end");
   out += svg_text(left + width / 2, total_h - 8, a_key, "middle");
   out += "<text transform=\"translate(14," + num(kTop + height / 2) +
          ") rotate(-90)\" font-size=\"11\" text-anchor=\"middle\">" + escape(b_key, Markup::html) +

@@ -203,3 +203,18 @@ TEST_CASE("a run missing from the shards is a failed JUnit test case of its own"
   CHECK(junit.find("<failure message=\"missing from the shards\"/>") != std::string::npos);
   CHECK(s.summary_md().find("## Missing runs\n\n- kp-1 (index 1)") != std::string::npos);
 }
+
+TEST_CASE("a heat map of a long axis keeps a plot's size with smaller cells", "[report][sweep]") {
+  Json h{{"scenario", "reach"},
+         {"axes", {{{"key", "a"}, {"kind", "range"}}, {{"key", "b"}, {"kind", "list"}}}}};
+  report::SweepSummary s(h, 200);
+  for (std::size_t i = 0; i < 200; ++i)
+    add_run(s, i, {{"a", static_cast<int>(i / 2)}, {"b", static_cast<int>(i % 2)}}, 0.001 * i);
+  const std::string html = s.index_html();
+  CHECK(count_of(html, "<rect class=\"cell") == 200);
+  const std::size_t at = html.find("aria-label=\"endpoint.final_error over a and b\"");
+  REQUIRE(at != std::string::npos);
+  const std::size_t svg = html.rfind("<svg", at);
+  const std::size_t w = html.find("width=\"", svg) + 7;
+  CHECK(std::stod(html.substr(w, html.find('"', w) - w)) < 700.0);  // 100 columns of 36 px: 3700
+}
