@@ -96,6 +96,13 @@ TEST_CASE("a missing shard is reported by run names, exit 1; --allow-missing mer
   CHECK(doc["counts"]["missing"] == 3);
   CHECK(doc["passed"] == false);
   CHECK(doc["missing"][0] == "kp-100__kd-40 (index 1)");
+  // Each missing run is a failed test case of its own, and summary.md lists it.
+  const std::string junit = test::read_text(dir / "merged/junit.xml");
+  CHECK(junit.find("<testsuite name=\"kp-100__kd-40 (index 1)\" tests=\"1\" failures=\"1\"") !=
+        std::string::npos);
+  CHECK(junit.find("<failure message=\"missing from the shards\"/>") != std::string::npos);
+  CHECK(test::read_text(dir / "merged/summary.md").find("- kp-400__kd-40 (index 5)") !=
+        std::string::npos);
   // A run folder that lost its metrics.json is missing too.
   fs::remove(dir / "sharded/kp-200__kd-20/metrics.json");
   const auto lost =
