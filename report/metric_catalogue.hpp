@@ -19,6 +19,11 @@ namespace skelarm::report {
 /// Counts are numbers that metrics.json writes as integers.
 enum class MetricKind { number, count, boolean };
 
+/// Which way a metric is better, for ranking runs against each other; `none` for metrics that
+/// are not a quality (wall-clock solve times, counts of retries): those are never ranked.
+/// Booleans rank true above false.
+enum class MetricDirection { none, lower_is_better, higher_is_better };
+
 /// A metric's value: numbers (counts included) as double, booleans as bool.
 using MetricValue = std::variant<double, bool>;
 
@@ -29,7 +34,8 @@ struct MetricInfo {
   MetricKind kind{MetricKind::number};
   /// The value in `m`, or nullopt when it is unavailable (unavailable_reason says why).
   std::optional<MetricValue> (*value)(const Metrics& m){nullptr};
-  std::string_view description;  ///< one line: what the number measures
+  std::string_view description;                      ///< one line: what the number measures
+  MetricDirection direction{MetricDirection::none};  ///< which way is better (compare ranks)
 };
 
 /// Every catalogued metric, grouped and ordered as in metrics.json (joint_error,

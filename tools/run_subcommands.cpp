@@ -12,13 +12,16 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "batch_schedule.hpp"
+#include "batch_thumbnail.hpp"
 #include "cli_values.hpp"
+#include "compare_command.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/log_export.hpp"
@@ -309,6 +312,8 @@ struct BatchJob {
   fs::path scenario;
   std::optional<fs::path> controller;
   std::string folder;
+  std::string comparison{};  ///< with --controller: the scenario's comparison folder (its stem)
+  std::string label{};       ///< with --controller: the run's label there (the controller's stem)
 };
 
 /// One job per scenario, or per scenario and controller file.
@@ -320,11 +325,30 @@ std::vector<BatchJob> batch_jobs(const BatchArgs& a) {
       jobs.push_back({s, std::nullopt, stem});
       continue;
     }
-    for (const std::string& c : a.controllers)
-      jobs.push_back({s, fs::path(c),
-                      stem + "-" + io::safe_component(fs::path(c).stem().string(), "controller")});
+    for (const std::string& c : a.controllers) {
+      const std::string controller = io::safe_component(fs::path(c).stem().string(), "controller");
+      jobs.push_back({s, fs::path(c), stem + "-" + controller, stem, controller});
+    }
   }
   return jobs;
+}
+
+/// With --controller each scenario's comparison goes to a folder named by its stem, which no run
+/// folder and no batch product may take.
+void check_comparison_folders(const std::vector<BatchJob>& jobs, const fs::path& out) {
+  for (const BatchJob& j : jobs) {
+    if (j.comparison.empty()) continue;
+    if (report::is_batch_product_name(j.comparison))
+      throw UsageError("batch: the comparison " + j.comparison + " (from " +
+                       j.scenario.filename().string() +
+                       ") would have the name of the batch's own " + j.comparison +
+                       " (rename the scenario file)");
+    for (const BatchJob& k : jobs)
+      if (k.folder == j.comparison)
+        throw UsageError("batch: the run " + k.folder + " and the comparison of " +
+                         j.scenario.filename().string() + " would both write " +
+                         (out / k.folder).string() + " (rename a scenario or controller file)");
+  }
 }
 
 /// Every job's scenario, loaded first: a bad input stops the batch before anything runs or is
@@ -348,6 +372,7 @@ std::vector<LoadedScenario> load_batch(const std::vector<BatchJob>& jobs, const 
       if (jobs[i].folder == jobs[k].folder)
         throw UsageError("batch: two runs would write " + (out / jobs[i].folder).string() +
                          " (give each scenario a distinct file name)");
+  check_comparison_folders(jobs, out);
   return loaded;
 }
 
@@ -424,7 +449,8 @@ BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
 /// The comparison page: one row per run, linking to its report (runs that failed to write
 /// have no metrics and show as such), as summary.json and index.html.
 void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
-                       const std::vector<LoadedScenario>& loaded, const BatchResults& res) {
+                       const std::vector<LoadedScenario>& loaded, const BatchResults& res,
+                       const std::set<std::string>& compared) {
   std::vector<report::BatchRow> rows;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     report::BatchRow row;
@@ -435,6 +461,9 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
     row.diverged = res.outcomes[i].status == RunStatus::diverged;
     row.report = fs::path(jobs[i].folder) / "report.html";
     row.metrics = res.outcomes[i].metrics;
+    row.thumbnail_png = thumbnail_png(fs::path(a.out) / jobs[i].folder / "path.png");
+    if (compared.count(jobs[i].comparison))
+      row.compare = fs::path(jobs[i].comparison) / "compare.html";
     rows.push_back(std::move(row));
   }
   try {
@@ -448,6 +477,37 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
   if (!a.quiet)
     std::cerr << "batch: " << jobs.size() << " runs compared in "
               << (fs::path(a.out) / "index.html").string() << '\n';
+}
+
+/// With --controller: for each scenario, the comparison of its runs that finished with a report
+/// (two or more) in out/<scenario stem>/. A comparison that cannot be made is a warning; the
+/// runs' own results decide the exit code. Returns the comparison folders written.
+std::set<std::string> write_batch_comparisons(const BatchArgs& a, const std::vector<BatchJob>& jobs,
+                                              const BatchResults& res,
+                                              const ProductOptions& products) {
+  std::set<std::string> written;
+  if (!products.report) return written;
+  for (std::size_t first = 0; first < jobs.size(); ++first) {
+    const std::string& name = jobs[first].comparison;
+    if (name.empty() || written.count(name)) continue;
+    CompareRequest request{.out = fs::path(a.out) / name, .backend = products.backend};
+    for (std::size_t i = first; i < jobs.size(); ++i)
+      if (jobs[i].comparison == name && res.errors[i].empty() &&
+          res.outcomes[i].metrics.is_object()) {
+        request.dirs.push_back(fs::path(a.out) / jobs[i].folder);
+        request.labels.push_back(jobs[i].label);
+      }
+    if (request.dirs.size() < 2) continue;
+    try {
+      write_comparison(request);
+      written.insert(name);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::cerr << "skelarm: warning: batch: no comparison of " << name << ": " << e.what() << '\n';
+    }
+  }
+  return written;
 }
 
 int batch_command(const BatchArgs& a) {
@@ -473,7 +533,9 @@ int batch_command(const BatchArgs& a) {
       std::cerr << "skelarm: " << jobs[i].folder << ": " << res.errors[i] << '\n';
     code = std::max(code, res.codes[i]);
   }
-  if (products.report) write_batch_index(a, jobs, loaded, res);
+  const std::set<std::string> compared = write_batch_comparisons(a, jobs, res, products);
+  throw_if_interrupted();
+  if (products.report) write_batch_index(a, jobs, loaded, res, compared);
   return code;
 }
 
@@ -689,6 +751,7 @@ std::function<int()> add_run_subcommands(CLI::App& app) {
   std::vector<Dispatch> all = subcommands;
   all.push_back({sweep, sweep_command});
   all.push_back(std::apply([](auto* m, auto c) { return Dispatch{m, c}; }, add_merge(app)));
+  all.push_back(std::apply([](auto* m, auto c) { return Dispatch{m, c}; }, add_compare(app)));
   return [all]() -> int {
     install_interrupt_handlers();
     for (const Dispatch& d : all)

@@ -161,3 +161,65 @@ TEST_CASE("summary.json lists each run with its headline metrics", "[html][batch
   CHECK(b["counts"]["failed"] == 1);
   CHECK_NOTHROW(batch_index_html({broken}));
 }
+
+namespace {
+
+/// The four controllers on reach, then the same four on a second scenario where every error is
+/// ten times larger: ranked across scenarios, the second scenario would have no best at all.
+std::vector<BatchRow> two_scenarios() {
+  auto rows = controllers();
+  for (BatchRow row : controllers()) {
+    row.name += "_j";
+    row.scenario = "joint_reach";
+    row.metrics["endpoint"]["final_error"] =
+        10 * row.metrics["endpoint"]["final_error"].get<double>();
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("best values are marked among the runs of one scenario, never across scenarios",
+          "[html][batch]") {
+  auto rows = two_scenarios();
+  using V = std::vector<std::size_t>;
+  CHECK(best_rows(rows)[column("endpoint.final_error")] == V{0, 4});
+  CHECK(best_rows(rows)[column("torque.peak_abs")] == V{2, 3, 6, 7});
+  CHECK(batch_summary(rows)["best"]["endpoint.final_error"] ==
+        Json::array({"reach_ct", "reach_ct_j"}));
+  // A scenario of one run has nothing to be compared with.
+  BatchRow solo = controllers()[0];
+  solo.name = "solo";
+  solo.scenario = "solo";
+  solo.metrics["endpoint"]["final_error"] = 1e-9;
+  rows.push_back(solo);
+  CHECK(best_rows(rows)[column("endpoint.final_error")] == V{0, 4});
+  const std::string html = batch_index_html(rows);
+  CHECK(cell(html, "solo", "endpoint.final_error").find("best") == std::string::npos);
+  CHECK(cell(html, "reach_ct_j", "endpoint.final_error").find("best") != std::string::npos);
+}
+
+TEST_CASE("index.html groups its columns and shows thumbnails, failed thresholds and comparisons",
+          "[html][batch]") {
+  auto rows = controllers();
+  rows[0].thumbnail_png = skelarm::test::html::solid_png(16, 12, skelarm::test::html::kPathColour);
+  rows[2].metrics["thresholds"][0]["message"] = "endpoint.final_error = 0.031 > 0.0001";
+  for (BatchRow& r : rows)
+    r.compare = "reach/compare.html";
+  const std::string html = batch_index_html(rows);
+  CHECK(count(html, "<th class=\"group\" scope=\"colgroup\"") == 4);
+  CHECK(html.find("<th class=\"group\" scope=\"colgroup\" colspan=\"4\">run</th><th "
+                  "class=\"group\" scope=\"colgroup\" colspan=\"3\">tracking error</th><th "
+                  "class=\"group\" scope=\"colgroup\" colspan=\"2\">effort</th><th class=\"group\" "
+                  "scope=\"colgroup\" colspan=\"2\">timing</th>") != std::string::npos);
+  // The sort headings are the last header row (the sort script reads that one).
+  CHECK(html.find("table.tHead.rows[table.tHead.rows.length - 1].cells") != std::string::npos);
+  CHECK(count(html,
+              "<img class=\"thumb\" alt=\"endpoint path of reach_ct\" "
+              "src=\"data:image/png;base64,") == 1);
+  CHECK(count(html, "<ul class=\"failed\">") == 1);
+  CHECK(html.find("<ul class=\"failed\"><li>endpoint.final_error = 0.031 &gt; 0.0001</li></ul>") !=
+        std::string::npos);
+  CHECK(count(html, "<a class=\"compare\" href=\"reach/compare.html\">compare</a>") == 4);
+}

@@ -310,3 +310,61 @@ TEST_CASE("the batch index loads in chromium and its headings sort the runs", "[
   CHECK(r["settleDown"].get<L>() == L{"reach_ct", "reach_ff", "reach_mpc", "reach_pd"});
   CHECK(r["ariaSort"] == "descending");
 }
+
+namespace {
+
+// The page's widths at load: its scroll width against the window's.
+const std::string kWidthProbe = R"js(<script>
+window.addEventListener('load', function () {
+  document.body.dataset.probe = JSON.stringify({
+    scrollWidth: document.documentElement.scrollWidth, innerWidth: window.innerWidth});
+});
+</script>
+)js";
+
+/// A batch of three scenarios x four controllers with long names, thumbnails and failed
+/// thresholds: the widest index a batch writes.
+std::vector<skelarm::report::BatchRow> wide_batch() {
+  std::vector<skelarm::report::BatchRow> rows;
+  for (const char* scenario : {"reach_with_a_rather_long_descriptive_scenario_name",
+                               "joint_reach_4dof_under_gravity", "ellipse_resolved_rate"})
+    for (skelarm::report::BatchRow row : skelarm::test::html::controllers()) {
+      row.scenario = scenario;
+      row.name = std::string(scenario) + "-" + row.controller + "_tuned_gains_v2";
+      row.controller += "_with_feedforward";
+      row.thumbnail_png =
+          skelarm::test::html::solid_png(160, 120, skelarm::test::html::kPathColour);
+      row.compare = std::string(scenario) + "/compare.html";
+      row.metrics["thresholds"][0]["passed"] = false;
+      row.metrics["thresholds"][0]["message"] =
+          "endpoint.final_error = 0.0310000000001 > 0.0001 (scenario threshold)";
+      rows.push_back(std::move(row));
+    }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the batch index fits a 1280 px window without horizontal scrolling",
+          "[html][chromium][batch]") {
+  if (!have_chromium()) return;
+  const fs::path dir = skelarm::test::html::scratch_folder("chromium_batch_width");
+  const std::string html = skelarm::report::batch_index_html(wide_batch());
+  const fs::path page = dir / "index.html";
+  write_text(page, with_probe(html, kWidthProbe));
+  const Browser b = run_chromium(page, "--dump-dom");
+  check_loaded_cleanly(b, page);
+  const auto probe = body_attribute(b.dom, "data-probe");
+  REQUIRE(probe);
+  const Json r = Json::parse(*probe);
+  CHECK(r["innerWidth"] == 1280);
+  CHECK(r["scrollWidth"].get<int>() <= 1280);
+
+  // The probe sees an overflow: the same page with one element wider than the window.
+  const fs::path wide = dir / "wide.html";
+  write_text(wide, with_probe(html, "<div style=\"width:2000px\">x</div>" + kWidthProbe));
+  const Browser w = run_chromium(wide, "--dump-dom");
+  const auto wide_probe = body_attribute(w.dom, "data-probe");
+  REQUIRE(wide_probe);
+  CHECK(Json::parse(*wide_probe)["scrollWidth"].get<int>() > 1280);
+}
