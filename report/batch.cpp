@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "report/base64.hpp"
+#include "report/compare.hpp"
 #include "report/escape.hpp"
 #include "report/html_text.hpp"
 
@@ -250,13 +251,8 @@ Json batch_summary(const std::vector<BatchRow>& rows) {
   Json out = Json::object();
   out["schema_version"] = 1;
   Json context = Json::object();
-  for (const BatchRow& row : rows) {
-    const Json* c = row.metrics.is_object() ? find_path(row.metrics, "context") : nullptr;
-    if (!c || !c->is_object()) continue;
-    for (const char* key : {"program", "version", "git_revision", "build_type"})
-      context[key] = c->contains(key) ? (*c)[key] : Json(nullptr);
-    break;
-  }
+  for (const BatchRow& row : rows)
+    if (context = program_context(row.metrics); !context.empty()) break;
   out["context"] = context;
   const auto passed = static_cast<std::size_t>(
       std::count_if(rows.begin(), rows.end(), [](const BatchRow& r) { return r.passed; }));

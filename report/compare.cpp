@@ -114,16 +114,11 @@ Json direction_json(MetricDirection d) {
   return nullptr;
 }
 
+// The context of the first run that has one.
 Json context_of(const std::vector<CompareRun>& runs) {
-  Json context = Json::object();
-  for (const CompareRun& run : runs) {
-    const Json* c = run.metrics.is_object() ? find_path(run.metrics, "context") : nullptr;
-    if (!c || !c->is_object()) continue;
-    for (const char* key : {"program", "version", "git_revision", "build_type"})
-      context[key] = c->contains(key) ? (*c)[key] : Json(nullptr);
-    break;
-  }
-  return context;
+  for (const CompareRun& run : runs)
+    if (Json c = program_context(run.metrics); !c.empty()) return c;
+  return Json::object();
 }
 
 Json runs_json(const std::vector<CompareRun>& runs) {
@@ -147,6 +142,15 @@ std::optional<std::string> task_difference(const TaskSignature& a, const TaskSig
     if (!same(a.time[k], b.time[k]))
       return "log sample " + std::to_string(k + 1) + " time " + versus(a.time[k], b.time[k]);
   return reference_difference(a, b);
+}
+
+Json program_context(const Json& metrics) {
+  Json context = Json::object();
+  const Json* c = metrics.is_object() ? find_path(metrics, "context") : nullptr;
+  if (!c || !c->is_object()) return context;
+  for (const char* key : {"program", "version", "git_revision", "build_type"})
+    context[key] = c->contains(key) ? (*c)[key] : Json(nullptr);
+  return context;
 }
 
 bool run_passed(const CompareRun& run) {

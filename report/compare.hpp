@@ -35,6 +35,11 @@ inline constexpr double kSameTaskTolerance = 1e-9;
 /// compared when either run has one, else the joint reference.
 std::optional<std::string> task_difference(const TaskSignature& a, const TaskSignature& b);
 
+/// The program, version, git_revision and build_type of a metrics document's context block
+/// (null where one is missing), or an empty object when the document has no context: the
+/// context of a page (compare.json, the batch's summary.json) made of several runs.
+nlohmann::ordered_json program_context(const nlohmann::ordered_json& metrics);
+
 /// One run of a comparison.
 struct CompareRun {
   std::string label{};               ///< unique; table heading and legend text

@@ -207,7 +207,8 @@ CompareOutcome write_comparison(const CompareRequest& request) {
 
   io::StagedFolder staging(request.out, io::FolderKind::run);
   const std::vector<report::ComparePlot> plots =
-      draw_overlays(runs, request.backend, staging.path());
+      request.plots ? draw_overlays(runs, request.backend, staging.path())
+                    : std::vector<report::ComparePlot>{};
   const std::vector<report::CompareRun> list = compare_runs(runs, request.out);
   CompareOutcome outcome{.out = staging.destination(), .json = report::compare_json(list)};
   const Json* name = report::find_path(list.front().metrics, "context.scenario");
@@ -233,7 +234,7 @@ namespace {
 struct CompareArgs {
   std::vector<std::string> dirs;
   std::string out{"out/compare"}, labels, backend{"auto"};
-  bool json{false}, quiet{false};
+  bool json{false}, quiet{false}, no_render{false};
 };
 
 std::vector<std::string> split_labels(const std::string& text) {
@@ -261,7 +262,7 @@ Json json_line(const CompareOutcome& o) {
 }
 
 int compare_command(const CompareArgs& a) {
-  CompareRequest request{.labels = split_labels(a.labels), .out = a.out};
+  CompareRequest request{.labels = split_labels(a.labels), .out = a.out, .plots = !a.no_render};
   for (const std::string& d : a.dirs)
     request.dirs.emplace_back(d);
   try {
@@ -293,6 +294,7 @@ std::pair<CLI::App*, std::function<int()>> add_compare(CLI::App& app) {
       ->type_name("A,B,...");
   sub->add_option("--backend", a->backend, "off-screen GL: auto (default), osmesa or egl")
       ->type_name("B");
+  sub->add_flag("--no-render", a->no_render, "skip the overlay plots (compare.html has the table)");
   sub->add_flag("--json", a->json, "one JSON line on stdout: verdict, files, runs, best");
   sub->add_flag("--quiet", a->quiet, "no summary on stderr");
   sub->footer(

@@ -21,6 +21,7 @@ struct CompareRequest {
   std::vector<std::string> labels{};          ///< one per run; empty = the folder names
   std::filesystem::path out{"out/compare"};   ///< the comparison's folder (replaced whole)
   render::Backend backend{render::Backend::automatic};
+  bool plots{true};  ///< draw the overlay plots (needs an off-screen GL context)
 };
 
 /// What a written comparison says.

@@ -490,7 +490,8 @@ std::set<std::string> write_batch_comparisons(const BatchArgs& a, const std::vec
   for (std::size_t first = 0; first < jobs.size(); ++first) {
     const std::string& name = jobs[first].comparison;
     if (name.empty() || written.count(name)) continue;
-    CompareRequest request{.out = fs::path(a.out) / name, .backend = products.backend};
+    CompareRequest request{
+        .out = fs::path(a.out) / name, .backend = products.backend, .plots = products.render};
     for (std::size_t i = first; i < jobs.size(); ++i)
       if (jobs[i].comparison == name && res.errors[i].empty() &&
           res.outcomes[i].metrics.is_object()) {

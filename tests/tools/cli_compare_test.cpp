@@ -84,7 +84,8 @@ std::vector<std::string> best_of(const std::vector<std::string>& runs, const std
   std::vector<std::string> best;
   double top = 0;
   for (const std::string& r : runs) {
-    const Json* v = find(read_json(runs_dir() / r / "metrics.json"), path);
+    const Json doc = read_json(runs_dir() / r / "metrics.json");
+    const Json* v = find(doc, path);
     if (!v || !v->is_number()) continue;
     const double x = v->get<double>();
     if (best.empty() || (lower ? x < top : x > top)) {
