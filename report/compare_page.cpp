@@ -16,6 +16,7 @@ namespace {
 
 constexpr std::string_view kCompareCss = R"css(
 #metrics{table-layout:fixed;width:100%}
+#metrics thead th:first-child{width:24%}
 #metrics th,#metrics td{overflow-wrap:anywhere}
 #metrics th .unit{display:block;font-weight:400;color:var(--muted);font-size:12px}
 td.best{background:#e3f4e8}
