@@ -39,9 +39,10 @@ th[aria-sort=descending] button.sort::after{content:" \25BC"}
 th .unit{display:block;font-weight:400;color:var(--muted);font-size:12px}
 td.best{background:#e3f4e8}
 #runs{table-layout:fixed;width:100%}
-#runs th,#runs td{overflow-wrap:anywhere;hyphens:auto;vertical-align:top}
+#runs th,#runs td{overflow-wrap:anywhere;vertical-align:top}
+#runs thead th{font-size:13px;overflow-wrap:break-word}
 #runs th.group{text-align:center;border-bottom:2px solid var(--line);font-size:13px}
-#runs col.run{width:15%}#runs col.scenario{width:9%}#runs col.controller{width:10%}
+#runs col.run{width:14%}#runs col.scenario{width:9%}#runs col.controller{width:10%}
 #runs col.result{width:13%}
 img.thumb{display:block;width:100%;max-width:128px;height:auto;margin-top:4px}
 ul.failed{margin:4px 0 0;padding-left:16px;font-size:12px;color:var(--muted)}
@@ -139,6 +140,22 @@ std::string scenario_cell(const BatchRow& row) {
          "\">compare</a></td>";
 }
 
+// One failed threshold, short: "metric = value > bound" (the full message on hover); the message
+// alone when the value or bound is not a number (an unavailable metric, a boolean).
+std::string failed_item(const Json& t) {
+  const Json& message = t.contains("message") ? t["message"] : t["metric"];
+  const std::string full = message.is_string() ? message.get<std::string>() : message.dump();
+  const Json* metric = find_path(t, "metric");
+  const Json* value = find_path(t, "value");
+  const Json* bound = find_path(t, "bound");
+  std::string shown = full;
+  if (metric && metric->is_string() && value && value->is_number() && bound && bound->is_number())
+    shown = metric->get<std::string>() + " = " + format_readable(value->get<double>()) + " > " +
+            format_readable(bound->get<double>());
+  return "<li title=\"" + escape(full, Markup::html) + "\">" + escape(shown, Markup::html) +
+         "</li>";
+}
+
 // The verdict badge and, below it, each failed threshold: its metric, value and bound.
 std::string result_cell(const BatchRow& row) {
   // Sort key of the result: passed runs first, diverged ones last.
@@ -153,11 +170,7 @@ std::string result_cell(const BatchRow& row) {
   const Json* th = row.metrics.is_object() ? find_path(row.metrics, "thresholds") : nullptr;
   if (th && th->is_array())
     for (const Json& t : *th)
-      if (t.is_object() && !t.value("passed", false)) {
-        const Json& m = t.contains("message") ? t["message"] : t["metric"];
-        failed += "<li>" + escape(m.is_string() ? m.get<std::string>() : m.dump(), Markup::html) +
-                  "</li>";
-      }
+      if (t.is_object() && !t.value("passed", false)) failed += failed_item(t);
   if (!failed.empty()) out += "<ul class=\"failed\">" + failed + "</ul>";
   return out + "</td>";
 }

@@ -204,7 +204,8 @@ TEST_CASE("index.html groups its columns and shows thumbnails, failed thresholds
           "[html][batch]") {
   auto rows = controllers();
   rows[0].thumbnail_png = skelarm::test::html::solid_png(16, 12, skelarm::test::html::kPathColour);
-  rows[2].metrics["thresholds"][0]["message"] = "endpoint.final_error = 0.031 > 0.0001";
+  rows[2].metrics["thresholds"][0]["message"] = "endpoint.final_error = 0.031 exceeds 1e-04";
+  rows[2].metrics["thresholds"][0]["value"] = 0.031;
   for (BatchRow& r : rows)
     r.compare = "reach/compare.html";
   const std::string html = batch_index_html(rows);
@@ -219,7 +220,7 @@ TEST_CASE("index.html groups its columns and shows thumbnails, failed thresholds
               "<img class=\"thumb\" alt=\"endpoint path of reach_ct\" "
               "src=\"data:image/png;base64,") == 1);
   CHECK(count(html, "<ul class=\"failed\">") == 1);
-  CHECK(html.find("<ul class=\"failed\"><li>endpoint.final_error = 0.031 &gt; 0.0001</li></ul>") !=
-        std::string::npos);
+  CHECK(html.find("<ul class=\"failed\"><li title=\"endpoint.final_error = 0.031 exceeds "
+                  "1e-04\">endpoint.final_error = 0.031 &gt; 1e-4</li></ul>") != std::string::npos);
   CHECK(count(html, "<a class=\"compare\" href=\"reach/compare.html\">compare</a>") == 4);
 }

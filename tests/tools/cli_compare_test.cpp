@@ -257,7 +257,8 @@ TEST_CASE("batch --controller writes a comparison per scenario and an index that
   };
   CHECK(occurrences("<img class=\"thumb\"") == 4);
   CHECK(occurrences("<ul class=\"failed\">") == 4);
-  CHECK(occurrences("<li>joint_error.max_norm") == 4);
+  CHECK(occurrences("\">joint_error.max_norm = ") == 4);
+  CHECK(occurrences(" &gt; 1e-12</li>") == 4);
   // Within one scenario only: each scenario has its own best joint error.
   const Json summary = read_json(d / "b/summary.json");
   const auto best = summary["best"]["joint_error.rms_norm"].get<std::vector<std::string>>();
