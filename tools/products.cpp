@@ -73,6 +73,14 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
   in.scenario_name = loaded.scenario.name;
   in.controller = facts.controller;
   in.tau_max = facts.tau_max;
+  for (const Disturbance& d : loaded.scenario.disturbances)
+    in.disturbances.push_back({.start = d.start, .stop = d.stop});
+  // The bounds the report checks (the scenario's with the command line's overrides), drawn on
+  // the plot of their metric.
+  for (const report::Threshold& t :
+       report::merge_thresholds(facts.thresholds, parse_cli_thresholds(options.thresholds)))
+    if (t.op == report::Threshold::Op::le)
+      in.thresholds.push_back({.metric = t.metric, .bound = t.bound});
   render::RenderOptions ro = settings;
   const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
   ro.progress = [&](long k, long total) {

@@ -4,8 +4,10 @@
 #include "render/scene/frame_scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "render/scene/palette.hpp"
 
@@ -179,6 +181,20 @@ constexpr double kLabelScale = 0.9;
 // centred (about 22° either side of an axis).
 constexpr double kAlignSlope = 0.38;
 
+// Whether a segment (pixels) comes within `clearance` px of box b: sampled every half pixel.
+bool segment_near_box(Vec2 a, Vec2 c, const LabelBox& b, double clearance) {
+  const double len = std::hypot(c.x - a.x, c.y - a.y);
+  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * len)));
+  for (int k = 0; k <= n; ++k) {
+    const double u = static_cast<double>(k) / n;
+    const double x = a.x + u * (c.x - a.x), y = a.y + u * (c.y - a.y);
+    if (x >= b.min.x - clearance && x <= b.max.x + clearance && y >= b.min.y - clearance &&
+        y <= b.max.y + clearance)
+      return true;
+  }
+  return false;
+}
+
 // The whole task reference, dashed grey, under everything else.
 void add_reference(ItemWriter& w, const FrameSetup& setup) {
   if (setup.reference.size() < 2) return;
@@ -204,18 +220,13 @@ void add_targets(ItemWriter& w, const FrameSetup& setup) {
     const double r_px = t.tolerance * setup.view.scale + st.target_ring_px + st.target_label_gap_px;
     const Vec2 c = setup.view.to_pixel(to_vec2(t.pos));
     const Vec2 d = i < setup.label_dirs.size() ? setup.label_dirs[i] : Vec2{0.0, 1.0};
-    const HAlign h = d.x > kAlignSlope    ? HAlign::left
-                     : d.x < -kAlignSlope ? HAlign::right
-                                          : HAlign::center;
-    const VAlign v = d.y > kAlignSlope    ? VAlign::top
-                     : d.y < -kAlignSlope ? VAlign::bottom
-                                          : VAlign::middle;
+    const LabelPlacement at = label_towards({c.x + r_px * d.x, c.y + r_px * d.y}, d);
     target_label(setup.targets, i,
-                 w.text({.anchor = {c.x + r_px * d.x, c.y + r_px * d.y},
+                 w.text({.anchor = at.anchor,
                          .size_px = kLabelScale * st.font_px,
                          .color = t.color,
-                         .halign = h,
-                         .valign = v}));
+                         .halign = at.halign,
+                         .valign = at.valign}));
   }
 }
 
@@ -297,7 +308,7 @@ void add_equilibrium(ItemWriter& w, const FrameSetup& setup, const FrameState& s
 // The active disturbance force as an arrow from the endpoint, scaled to a readable length,
 // labelled with its magnitude.
 void add_force(ItemWriter& w, const FrameSetup& setup, const FrameState& state,
-               const Kinematics& kin) {
+               const Kinematics& kin, const TextMetrics& metrics) {
   const double f_norm = state.force.norm();
   if (!(f_norm > 0.0 && setup.force_scale > 0.0)) return;
   const ArmStyle& st = setup.style;
@@ -311,10 +322,17 @@ void add_force(ItemWriter& w, const FrameSetup& setup, const FrameState& state,
   const Vec2 end = setup.view.to_pixel(to);
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.2f N", f_norm);
-  w.text({.anchor = {end.x + st.force_label_gap_px, end.y},
-          .size_px = kLabelScale * st.font_px,
+  // Beyond the arrow's tip, turned away from the links when it would sit on one.
+  const double size = kLabelScale * st.font_px;
+  const LabelPlacement at =
+      force_label_placement(kin, setup.view, setup.view.to_pixel(to_vec2(tip)), end,
+                            {metrics.width(buf, size), metrics.line_height(size)},
+                            st.force_label_gap_px, st.link_px / 2 + 1.0);
+  w.text({.anchor = at.anchor,
+          .size_px = size,
           .color = palette::force,
-          .valign = VAlign::middle})
+          .halign = at.halign,
+          .valign = at.valign})
       .assign(buf);
 }
 
@@ -341,6 +359,59 @@ void add_caption(ItemWriter& w, const FrameSetup& setup, const FrameState& state
 
 }  // namespace
 
+LabelPlacement label_towards(Vec2 anchor, Vec2 d) {
+  return {.anchor = anchor,
+          .halign = d.x > kAlignSlope    ? HAlign::left
+                    : d.x < -kAlignSlope ? HAlign::right
+                                         : HAlign::center,
+          .valign = d.y > kAlignSlope    ? VAlign::top
+                    : d.y < -kAlignSlope ? VAlign::bottom
+                                         : VAlign::middle};
+}
+
+LabelBox label_box(const LabelPlacement& at, double width, double height) {
+  const double x0 = at.halign == HAlign::left    ? at.anchor.x
+                    : at.halign == HAlign::right ? at.anchor.x - width
+                                                 : at.anchor.x - width / 2;
+  const double y0 = at.valign == VAlign::top      ? at.anchor.y
+                    : at.valign == VAlign::bottom ? at.anchor.y - height
+                                                  : at.anchor.y - height / 2;
+  return {.min = {x0, y0}, .max = {x0 + width, y0 + height}};
+}
+
+LabelPlacement force_label_placement(const Kinematics& kin, const View& view, Vec2 tip_px,
+                                     Vec2 end_px, Vec2 size_px, double gap_px,
+                                     double clearance_px) {
+  double dx = end_px.x - tip_px.x, dy = end_px.y - tip_px.y;
+  const double len = std::hypot(dx, dy);
+  if (len > 0) {
+    dx /= len;
+    dy /= len;
+  } else {
+    dx = 1.0;
+    dy = 0.0;
+  }
+  // The arrow's own direction first, then turned by ±45°, ±90°, ±135° and 180°; each at the
+  // gap, then one clearance further out (beyond a link that passes under the arrow's end).
+  constexpr std::array<double, 8> turns{0, 45, -45, 90, -90, 135, -135, 180};
+  LabelPlacement first{};
+  for (std::size_t i = 0; i < 2 * turns.size(); ++i) {
+    const double a = turns[i / 2] * std::numbers::pi / 180.0;
+    const double r = gap_px + (i % 2 == 0 ? 0.0 : 2.0 * clearance_px);
+    const Vec2 u{dx * std::cos(a) - dy * std::sin(a), dx * std::sin(a) + dy * std::cos(a)};
+    const LabelPlacement at = label_towards({end_px.x + r * u.x, end_px.y + r * u.y}, u);
+    if (i == 0) first = at;
+    const LabelBox box = label_box(at, size_px.x, size_px.y);
+    bool clear = true;
+    for (Eigen::Index j = 0; clear && j + 1 < kin.joint_pos.cols(); ++j)
+      clear =
+          !segment_near_box(view.to_pixel(to_vec2(kin.joint_pos.col(j))),
+                            view.to_pixel(to_vec2(kin.joint_pos.col(j + 1))), box, clearance_px);
+    if (clear) return at;
+  }
+  return first;
+}
+
 void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const FrameState& state,
                        const TextMetrics& metrics, Scene& scene) {
   scene.width = setup.width;
@@ -356,7 +427,7 @@ void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const Frame
   add_arm(w, arm, setup, *state.kin);
   add_reference_point(w, setup, state);
   add_equilibrium(w, setup, state);
-  add_force(w, setup, state, *state.kin);
+  add_force(w, setup, state, *state.kin, metrics);
   add_caption(w, setup, state, metrics);
 }
 

@@ -100,6 +100,32 @@ std::string frame_caption(double time, const std::string& controller,
 /// "target <i+1>".
 void target_label(const std::vector<TargetMark>& targets, std::size_t i, std::string& out);
 
+/// Where a label goes: its anchor and which of its sides the anchor is on.
+struct LabelPlacement {
+  Vec2 anchor{};                  ///< pixels
+  HAlign halign{HAlign::left};    ///< side of the text at the anchor
+  VAlign valign{VAlign::middle};  ///< line of the text at the anchor
+};
+
+/// A label's pixel box (y down: min is the top-left corner).
+struct LabelBox {
+  Vec2 min{}, max{};  ///< pixels
+};
+
+/// A label at `anchor` that extends away from it along pixel direction d (aligned on the
+/// side d points to; centred across an axis within about 22°).
+LabelPlacement label_towards(Vec2 anchor, Vec2 d);
+
+/// The box of a width × height px label placed `at` (middle = half the height either side).
+LabelBox label_box(const LabelPlacement& at, double width, double height);
+
+/// The disturbance arrow's label of size_px (w, h): `gap_px` beyond the arrow's end along the
+/// arrow (tip_px → end_px), else the first of that direction turned by ±45°, ±90°, ±135°, 180°
+/// (each at the gap, then 2·clearance further out) whose box stays `clearance_px` clear of
+/// every link segment of `kin` under `view`; the arrow's own direction when none is clear.
+LabelPlacement force_label_placement(const Kinematics& kin, const View& view, Vec2 tip_px,
+                                     Vec2 end_px, Vec2 size_px, double gap_px, double clearance_px);
+
 /// Build one frame into `scene`, reusing its items' storage when the previous content came from
 /// this function (steady-state frames then allocate nothing).
 void build_frame_scene(const ArmModel& arm, const FrameSetup& setup, const FrameState& state,

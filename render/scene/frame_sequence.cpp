@@ -118,7 +118,19 @@ void interpolate_row(const StateLog& log, int channel, TimeCursor c,
   out = (1.0 - c.a) * a + c.a * b;
 }
 
+void Trail::set_tip(Vec2 p) {
+  if (has_tip_)
+    points_.back() = p;
+  else
+    points_.push_back(p);
+  has_tip_ = true;
+}
+
 void Trail::add(Vec2 p) {
+  if (has_tip_) {
+    points_.pop_back();
+    has_tip_ = false;
+  }
   if (points_.size() >= 2) {
     // The newest point replaces the previous newest while that one is closer than min_px
     // to the last point kept before it.
@@ -216,17 +228,28 @@ void FrameSequence::state_at(double t) {
   state_.error = error_;
 }
 
+// The endpoint at every log sample from trail_next_ up to time t into the trail (FK of the
+// logged q, so the trail is as smooth as the log whatever the frame rate).
+void FrameSequence::extend_trail(double t) {
+  const StateLog& log = *input_->log;
+  const std::vector<double>& time = log.time();
+  for (; trail_next_ < log.frames() && time[trail_next_] <= t; ++trail_next_) {
+    forward_kinematics(input_->arm, kin_, log.at(q_channel_, trail_next_));
+    trail_.add(to_vec2(kin_.endpoint()));
+  }
+}
+
 void FrameSequence::build(std::size_t j, Scene& scene) {
   if (static_cast<long>(j) != last_ + 1) {
     trail_.clear();
+    trail_next_ = 0;
     cursor_ = {};
-    for (std::size_t i = 0; i < j; ++i) {
-      state_at(times_[i]);
-      trail_.add(to_vec2(kin_.endpoint()));
-    }
   }
+  extend_trail(times_[j]);
   state_at(times_[j]);
-  trail_.add(to_vec2(kin_.endpoint()));
+  // The frame's own endpoint, unless a log sample at exactly its time is already the newest.
+  if (trail_next_ == 0 || input_->log->time()[trail_next_ - 1] < times_[j])
+    trail_.set_tip(to_vec2(kin_.endpoint()));
   state_.trail = trail_.points();
   build_frame_scene(input_->arm, setup_, state_, *metrics_, scene);
   last_ = static_cast<long>(j);

@@ -42,7 +42,7 @@ TimeCursor locate(const std::vector<double>& times, double t, std::size_t hint =
 void interpolate_row(const StateLog& log, int channel, TimeCursor c,
                      Eigen::Ref<Eigen::VectorXd> out);
 
-/// The endpoint trail of an animation: positions appended frame by frame, thinned so that
+/// The endpoint trail of an animation: positions appended sample by sample, thinned so that
 /// consecutive kept points are at least `min_px` apart on screen (the newest point is always
 /// the last), which keeps long runs at every log frame from redrawing thousands of points.
 class Trail {
@@ -50,9 +50,16 @@ class Trail {
   /// A trail thinned to `min_px` under `view`.
   Trail(View view, double min_px) : view_(view), min_px_(min_px) {}
   /// Forget every point.
-  void clear() { points_.clear(); }
+  void clear() {
+    points_.clear();
+    has_tip_ = false;
+  }
   /// Append the newest endpoint position (world).
   void add(Vec2 world);
+  /// Show `world` after the kept points until the next add() or set_tip() (the current
+  /// endpoint between two log samples: drawn, never kept, so the trail does not depend on
+  /// which frames were built).
+  void set_tip(Vec2 world);
   /// The kept points, oldest first.
   std::span<const Vec2> points() const { return points_; }
 
@@ -60,6 +67,7 @@ class Trail {
   View view_;
   double min_px_;
   std::vector<Vec2> points_;
+  bool has_tip_{false};  ///< points_.back() is the tip of set_tip
 };
 
 /// A run's animation: frame times, interpolation of the log and the fixed setup.
@@ -75,7 +83,8 @@ class FrameSequence {
   const std::vector<double>& times() const { return times_; }
   /// What every frame shares.
   const FrameSetup& setup() const { return setup_; }
-  /// Build frame j. In-order calls extend the trail; any other j rebuilds it from frame 0.
+  /// Build frame j. The trail runs through every log sample up to the frame's time, then the
+  /// frame's own interpolated endpoint. In-order calls extend it; any other j rebuilds it.
   void build(std::size_t j, Scene& scene);
   /// The interpolated joint angles of the last built frame.
   const Eigen::VectorXd& q() const { return q_; }
@@ -84,6 +93,7 @@ class FrameSequence {
 
  private:
   void state_at(double t);
+  void extend_trail(double t);
 
   const RenderInput* input_;
   const TextMetrics* metrics_;
@@ -95,6 +105,7 @@ class FrameSequence {
   Eigen::VectorXd q_, f_, equilibrium_;
   Kinematics kin_;
   Trail trail_;
+  std::size_t trail_next_{0};  ///< the next log sample the trail takes
   long last_{-1};
   FrameState state_{};
   std::optional<double> error_;

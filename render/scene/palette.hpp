@@ -35,6 +35,9 @@ inline constexpr Color base{90, 90, 90};            ///< the fixed base
 inline constexpr Color force{200, 0, 0};            ///< disturbance force arrow
 inline constexpr Color start{44, 160, 44};          ///< start marker (tab:green)
 inline constexpr Color caption_box{245, 245, 245};  ///< frame caption background
+inline constexpr Color threshold{200, 0, 0};        ///< a CI bound and its crossing mark
+inline constexpr Color disturbance{226, 222, 246};  ///< disturbance windows (shaded)
+inline constexpr Color limit_band{236, 236, 236};   ///< the region beyond a joint limit
 /// The moving spring equilibrium of an endpoint controller (tab:cyan, outlined in black).
 inline constexpr Color equilibrium{23, 190, 207};
 

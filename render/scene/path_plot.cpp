@@ -3,6 +3,8 @@
 #include "render/scene/path_plot.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "engine/model/kinematics.hpp"
@@ -19,8 +21,15 @@ namespace {
 constexpr double kGhostFirst = 0.78;
 constexpr double kGhostLast = 0.5;
 
+// Margin around the motion's box in path.png, as a fraction of the box's larger side, and
+// at least kZoomMarginMin metres (a motion of a few millimetres still gets a readable frame).
+constexpr double kZoomMargin = 0.1;
+constexpr double kZoomMarginMin = 0.01;
+// path_error.png's magnified deviation should span about this many pixels.
+constexpr double kMagnifiedPx = 50.0;
+
 // `count` ghosted poses under the plot, evenly spaced in time from the first frame to the
-// last, later ones darker; the axes include every ghost joint.
+// last, later ones darker; they are clipped to the zoomed axes (the axes do not grow for them).
 void add_ghosts(const RenderInput& input, int count, double link_px, PlotSpec& spec) {
   const StateLog& log = *input.log;
   const int qi = log.index("q");
@@ -43,7 +52,6 @@ void add_ghosts(const RenderInput& input, int count, double link_px, PlotSpec& s
                        .radius_px = 0.45 * link_px,
                        .color = mix(palette::joint, colors::white, light)};
       spec.underlay.emplace_back(joint);
-      spec.include.push_back(joint.center);
     }
   }
 }
@@ -110,7 +118,71 @@ void add_target_marks(const RenderInput& input, PlotSpec& spec, std::vector<Lege
   }
 }
 
+// The box of the series and `include` points (start, targets, reference, path) grown by the
+// zoom margin on each side, as two more include points.
+void add_zoom_margin(PlotSpec& spec) {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  const auto take = [&](Vec2 p) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  };
+  for (const Series& s : spec.series)
+    for (const Vec2& p : s.points)
+      take(p);
+  for (const Vec2& p : spec.include)
+    take(p);
+  if (!(x1 >= x0 && y1 >= y0)) return;
+  const double m = std::max(kZoomMarginMin, kZoomMargin * std::max(x1 - x0, y1 - y0));
+  spec.include.push_back({x0 - m, y0 - m});
+  spec.include.push_back({x1 + m, y1 + m});
+}
+
+// The largest distance between the endpoint path and the reference at the same sample (m).
+double max_deviation(const Series& path, const std::vector<Eigen::Vector2d>& reference) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < path.points.size() && k < reference.size(); ++k)
+    worst = std::max(worst, std::hypot(path.points[k].x - reference[k].x(),
+                                       path.points[k].y - reference[k].y()));
+  return worst;
+}
+
 }  // namespace
+
+std::optional<PlotSpec> path_error_spec(const RenderInput& input, const SceneOptions& options) {
+  if (input.log == nullptr || input.reference.size() != input.log->frames() ||
+      input.reference.empty())
+    return std::nullopt;
+  const ArmStyle st = ArmStyle::for_size(options.width, options.height);
+  const Series path = endpoint_path(input, st);
+  const double worst = max_deviation(path, input.reference);
+  // path.png's scale, measured with approximate text metrics (within a few pixels of margin).
+  const PlotLayout zoom = plot_layout(path_plot_spec(input, options), ApproxTextMetrics{});
+  const double scale = zoom.view().scale;  // px per metre in path.png
+  if (!(worst > 0.0) || worst * scale >= 1.0) return std::nullopt;
+  const int exponent = static_cast<int>(std::lround(std::log10(kMagnifiedPx / (worst * scale))));
+  const double gain = std::pow(10.0, exponent);
+  const std::string times = "×1e" + std::to_string(exponent);
+  PlotSpec spec{.width = options.width,
+                .height = options.height,
+                .title = "Path error magnified " + times + " — " + input.scenario_name,
+                .subtitle = "error = reference − actual, drawn " + times + " about the reference",
+                .x_label = "x [m]",
+                .y_label = "y [m]",
+                .equal_aspect = true};
+  spec.series.push_back(reference_series(input, st));
+  Series magnified{
+      .label = "endpoint path, deviation " + times, .color = palette::path, .width_px = st.line_px};
+  for (std::size_t k = 0; k < path.points.size(); ++k) {
+    const Eigen::Vector2d r = input.reference[k];
+    const Vec2 p = path.points[k];
+    magnified.points.push_back({r.x() + gain * (p.x - r.x()), r.y() + gain * (p.y - r.y())});
+  }
+  spec.series.push_back(std::move(magnified));
+  add_zoom_margin(spec);
+  return spec;
+}
 
 PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
   if (input.log == nullptr) throw std::invalid_argument("render input has no log");
@@ -123,8 +195,8 @@ PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
                              : input.scenario_name + " — " + input.controller,
                 .x_label = "x [m]",
                 .y_label = "y [m]",
-                .include = {{0.0, 0.0}},
-                .equal_aspect = true};
+                .equal_aspect = true,
+                .clip_underlay = true};
   const int ghosts = log.frames() == 0 ? 0 : std::max(0, options.ghosts);
   const double ghost_px = 0.7 * st.link_px;
   add_ghosts(input, ghosts, ghost_px, spec);
@@ -152,6 +224,7 @@ PlotSpec path_plot_spec(const RenderInput& input, const SceneOptions& options) {
     spec.series.push_back(std::move(start));
   }
   add_target_marks(input, spec, legend);
+  add_zoom_margin(spec);
   if (ghosts > 0)
     legend.push_back(
         {.label = "arm poses",

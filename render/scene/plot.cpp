@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "render/scene/palette.hpp"
 
@@ -31,6 +33,9 @@ constexpr double kLegendPadX = 8.0;       // px between the legend frame and its
 constexpr double kLegendPadTop = 6.0;     // px above the first legend row
 constexpr double kLegendPadBottom = 4.0;  // px below the last legend row
 constexpr double kLegendLabelGap = 6.0;   // px between a line sample and its label
+constexpr double kSubtitleGap = 4.0;      // px below the subtitle line
+constexpr double kNoteDot = 3.5;          // px, radius of a note's marker
+constexpr double kNoteGap = 5.0;          // px between a note's marker and its text
 
 // Least pixels per tick interval (y labels are short and stacked; x labels sit side by side).
 constexpr double kYTickPx = 45.0;
@@ -175,6 +180,7 @@ PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
     fit_ranges_and_ticks();
     double top = kOuterPad + 4.0;
     if (!spec.title.empty()) top += metrics.line_height(ft) + 6.0;
+    if (!spec.subtitle.empty()) top += metrics.line_height(f) + kSubtitleGap;
     if (L.y_ticks.exponent != 0) top += metrics.line_height(f) + 2.0;
     double bottom = kOuterPad + metrics.line_height(f) + kTickLen + kTickGap;
     if (!spec.x_label.empty()) bottom += metrics.line_height(fl) + 4.0;
@@ -329,6 +335,49 @@ void add_grid(Scene& scene, const PlotLayout& L) {
   }
 }
 
+// The part of segment a–b inside the data box of L (Liang–Barsky), nullopt when none is.
+std::optional<std::pair<Vec2, Vec2>> clip_segment(Vec2 a, Vec2 b, const PlotLayout& L) {
+  double u0 = 0.0, u1 = 1.0;
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const std::array<std::pair<double, double>, 4> edges{
+      {{-dx, a.x - L.x_min}, {dx, L.x_max - a.x}, {-dy, a.y - L.y_min}, {dy, L.y_max - a.y}}};
+  for (const auto& [p, q] : edges) {
+    if (p == 0.0) {
+      if (q < 0.0) return std::nullopt;
+      continue;
+    }
+    const double u = q / p;
+    if (p < 0.0)
+      u0 = std::max(u0, u);
+    else
+      u1 = std::min(u1, u);
+    if (u0 > u1) return std::nullopt;
+  }
+  return std::pair{Vec2{a.x + u0 * dx, a.y + u0 * dy}, Vec2{a.x + u1 * dx, a.y + u1 * dy}};
+}
+
+// `items` cut to the data box of L: world segments clipped, world disks outside dropped; other
+// items as they are.
+std::vector<Item> clip_to_box(const std::vector<Item>& items, const PlotLayout& L) {
+  std::vector<Item> out;
+  for (const Item& item : items) {
+    if (const Polyline* l = std::get_if<Polyline>(&item);
+        l && l->space == Space::world && l->points.size() == 2) {
+      const auto part = clip_segment(l->points[0], l->points[1], L);
+      if (!part) continue;
+      Polyline cut = *l;
+      cut.points = {part->first, part->second};
+      out.emplace_back(std::move(cut));
+    } else if (const Disk* d = std::get_if<Disk>(&item); d && d->space == Space::world) {
+      const Vec2 c = d->center;
+      if (c.x >= L.x_min && c.x <= L.x_max && c.y >= L.y_min && c.y <= L.y_max) out.push_back(item);
+    } else {
+      out.push_back(item);
+    }
+  }
+  return out;
+}
+
 // Underlay or overlay items as given; what they cover goes into `occupied`.
 void add_items(Scene& scene, const std::vector<Item>& items, std::vector<Vec2>& occupied) {
   for (const Item& item : items) {
@@ -399,7 +448,8 @@ void add_axes(Scene& scene, const PlotSpec& spec, const PlotLayout& L) {
 
 // The x label centred under the box, the y label turned upright at the left edge, the bold
 // title centred at the top.
-void add_labels(Scene& scene, const PlotSpec& spec, const PlotLayout& L) {
+void add_labels(Scene& scene, const PlotSpec& spec, const PlotLayout& L,
+                const TextMetrics& metrics) {
   const double fl = 1.1 * spec.font_px, ft = 1.3 * spec.font_px;
   const double cx = (L.box_min.x + L.box_max.x) / 2, cy = (L.box_min.y + L.box_max.y) / 2;
   if (!spec.x_label.empty())
@@ -418,6 +468,48 @@ void add_labels(Scene& scene, const PlotSpec& spec, const PlotLayout& L) {
                    .halign = HAlign::center,
                    .valign = VAlign::top,
                    .bold = true});
+  if (!spec.subtitle.empty()) {
+    const double y = kOuterPad + (spec.title.empty() ? 0.0 : metrics.line_height(ft) + 6.0);
+    scene.add(
+        axis_text({spec.width / 2.0, y}, spec.subtitle, spec.font_px, HAlign::center, VAlign::top));
+  }
+}
+
+// The shaded bands as pixel rectangles clipped to the axes box.
+void add_bands(Scene& scene, const std::vector<PlotBand>& bands, const PlotLayout& L) {
+  for (const PlotBand& b : bands) {
+    Vec2 lo = L.box_min, hi = L.box_max;
+    if (b.along_x) {
+      lo.x = std::max(L.box_min.x, L.to_pixel({b.lo, L.y_min}).x);
+      hi.x = std::min(L.box_max.x, L.to_pixel({b.hi, L.y_min}).x);
+    } else {
+      lo.y = std::max(L.box_min.y, L.to_pixel({L.x_min, b.hi}).y);
+      hi.y = std::min(L.box_max.y, L.to_pixel({L.x_min, b.lo}).y);
+    }
+    if (!(hi.x > lo.x && hi.y > lo.y)) continue;
+    scene.add(Rect{.min = lo, .max = hi, .fill = b.color, .space = Space::pixel});
+  }
+}
+
+// Each note: a disk at its point and its text beside it, towards the box's centre; what they
+// cover goes into `occupied`.
+void add_notes(Scene& scene, const PlotSpec& spec, const PlotLayout& L,
+               std::vector<Vec2>& occupied) {
+  const double cx = (L.box_min.x + L.box_max.x) / 2, cy = (L.box_min.y + L.box_max.y) / 2;
+  for (const PlotNote& n : spec.notes) {
+    const Vec2 p = L.to_pixel(n.at);
+    scene.add(Disk{.center = p, .radius_px = kNoteDot, .color = n.color, .space = Space::pixel});
+    const bool right = p.x <= cx, below = p.y <= cy;
+    const double dx = right ? kNoteGap : -kNoteGap, dy = below ? kNoteGap : -kNoteGap;
+    scene.add(Text{.anchor = {p.x + dx, p.y + dy},
+                   .text = n.text,
+                   .size_px = spec.font_px,
+                   .color = n.color,
+                   .halign = right ? HAlign::left : HAlign::right,
+                   .valign = below ? VAlign::top : VAlign::bottom});
+    occupied.push_back(p);
+    occupied.push_back({p.x + dx * 8, p.y + dy * 2});
+  }
 }
 
 // The legend's rows: spec.legend when given, else one per labelled series.
@@ -506,15 +598,17 @@ Scene plot_scene(const PlotSpec& spec, const TextMetrics& metrics, PlotLayout* l
   scene.background = colors::white;
   if (spec.equal_aspect) scene.view = L.view();
 
-  // Bottom to top: grid, underlay, series, overlay, axes, labels, legend. What the underlay,
-  // series and overlay cover decides the legend's corner.
+  // Bottom to top: grid, bands, underlay, series, overlay, notes, axes, labels, legend. What the
+  // underlay, series and overlay cover decides the legend's corner.
   if (spec.grid) add_grid(scene, L);
+  add_bands(scene, spec.bands, L);
   std::vector<Vec2> occupied;
-  add_items(scene, spec.underlay, occupied);
+  add_items(scene, spec.clip_underlay ? clip_to_box(spec.underlay, L) : spec.underlay, occupied);
   add_series(scene, spec.series, L, occupied);
   add_items(scene, spec.overlay, occupied);
+  add_notes(scene, spec, L, occupied);
   add_axes(scene, spec, L);
-  add_labels(scene, spec, L);
+  add_labels(scene, spec, L, metrics);
   const std::vector<LegendEntry> entries = legend_entries(spec);
   if (!entries.empty()) add_legend(scene, entries, spec.font_px, L, metrics, occupied);
   return scene;

@@ -43,11 +43,30 @@ struct LegendEntry {
   double marker_px{4.0};        ///< marker radius (px)
 };
 
+/// A shaded band across the axes box in data coordinates: x in [lo, hi] over the box's full
+/// height (along_x, e.g. a time window) or y in [lo, hi] over its full width (e.g. the region
+/// beyond a joint limit). Infinite ends reach the box edge; bands do not widen the axes.
+struct PlotBand {
+  double lo{0.0};      ///< lower data coordinate
+  double hi{0.0};      ///< upper data coordinate
+  Color color{};       ///< fill colour (drawn under the series)
+  bool along_x{true};  ///< true: an x interval; false: a y interval
+};
+
+/// A labelled point of a plot: a filled disk at `at` (data coordinates) and `text` beside it,
+/// on the side towards the box's centre so that it stays inside.
+struct PlotNote {
+  Vec2 at{};           ///< data coordinates of the marked point
+  std::string text{};  ///< e.g. "crosses 0.05 at t = 0.412 s"
+  Color color{};       ///< marker and text colour
+};
+
 /// Everything a plot shows.
 struct PlotSpec {
   int width{640};                ///< image width (px)
   int height{480};               ///< image height (px)
   std::string title{};           ///< bold, centred at the top; empty = none
+  std::string subtitle{};        ///< one plain line under the title (e.g. a sign convention)
   std::string x_label{};         ///< with the unit, e.g. "time [s]"
   std::string y_label{};         ///< with the unit, turned upright
   std::vector<Series> series{};  ///< drawn in order
@@ -61,7 +80,12 @@ struct PlotSpec {
   /// their extent must be in `include` for the axes to contain them.
   std::vector<Item> underlay{};
   std::vector<Item> overlay{};
-  double font_px{12.0};  ///< tick labels and legend; axis labels 1.1×, title 1.3× bold
+  /// With equal_aspect: the underlay is cut to the axes box (2-point world polylines clipped
+  /// at its edges, world disks outside it dropped), so a zoomed plot shows only what falls in.
+  bool clip_underlay{false};
+  std::vector<PlotBand> bands{};  ///< shaded bands, drawn over the grid and under everything else
+  std::vector<PlotNote> notes{};  ///< labelled points, drawn over the series
+  double font_px{12.0};           ///< tick labels and legend; axis labels 1.1×, title 1.3× bold
 };
 
 /// Ticks of one axis.

@@ -21,6 +21,19 @@ struct TargetMark {
   Color color{colors::purple};                   ///< ring, dot and label colour
 };
 
+/// A time window in which a disturbance force acts (s).
+struct TimeWindow {
+  double start{0.0};  ///< s
+  double stop{0.0};   ///< s, ≥ start
+};
+
+/// A CI bound on a metric that the plots draw: `metric <= bound` (the run's thresholds, the
+/// scenario's with the command line's overrides).
+struct PlotThreshold {
+  std::string metric{};  ///< dotted metrics.json path, e.g. "endpoint_error.max_norm"
+  double bound{0.0};     ///< the largest value that passes (the metric's unit)
+};
+
 /// What a run's pictures need besides the log. Everything is SI / radians.
 struct RenderInput {
   const StateLog* log{nullptr};  ///< channels used: time, q (required); tip, q_ref, error, tau,
@@ -33,6 +46,9 @@ struct RenderInput {
   std::string scenario_name{};        ///< shown in titles; may be empty
   std::string controller{};           ///< e.g. "computed_torque"
   std::vector<double> tau_max{};      ///< per joint; empty = unbounded
+  /// The scenario's disturbance windows; empty = taken from where the log's f_ext is non-zero.
+  std::vector<TimeWindow> disturbances{};
+  std::vector<PlotThreshold> thresholds{};  ///< numeric bounds drawn on their metric's plot
 };
 
 /// A world point of the scene from an Eigen 2-vector (m).

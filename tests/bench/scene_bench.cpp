@@ -32,7 +32,9 @@ struct ReachRun {
                                                       .targets = {},
                                                       .scenario_name = {},
                                                       .controller = {},
-                                                      .tau_max = {}});
+                                                      .tau_max = {},
+                                                      .disturbances = {},
+                                                      .thresholds = {}});
     for (double t : run.log.time())
       input->reference.push_back(built.task->sample(t).p);
     input->targets.push_back({{0.55, 1.21}, 0.02, "", colors::purple});

@@ -158,7 +158,8 @@ TEST_CASE("the frame view contains every pose, the reference and the targets", "
   CHECK(a.view == b.view);
 }
 
-TEST_CASE("the trail has one point per frame so far and the reference is dashed", "[scene]") {
+TEST_CASE("the trail follows the log samples up to the frame time; the reference is dashed",
+          "[scene]") {
   const ArmModel arm = default_two_link_arm();
   // q1 at 1 rad/s: the tip moves several pixels per frame at 30 fps
   const StateLog log = make_log(arm, 2.0, [](double t) { return q2(t, 0.4); });
@@ -167,13 +168,47 @@ TEST_CASE("the trail has one point per frame so far and the reference is dashed"
   SceneOptions opt;
   FrameSequence seq(in, opt, kMetrics);
   Scene scene;
+  const auto trail_of = [](const Scene& sc) -> const Polyline* {
+    const Polyline* trail = nullptr;
+    for (const Polyline* p : items_of<Polyline>(sc))
+      if (p->color == palette::path && p->space == Space::world) trail = p;
+    return trail;
+  };
   for (std::size_t j = 0; j < 20; ++j) {
     seq.build(j, scene);
-    std::size_t trail = 0;
-    for (const Polyline* p : items_of<Polyline>(scene))
-      if (p->color == palette::path && p->space == Space::world) trail = p->points.size();
+    const Polyline* trail = trail_of(scene);
     INFO("frame " << j);
-    CHECK(trail == (j == 0 ? 0 : j + 1));  // a single point draws no line
+    if (j == 0) {
+      CHECK(trail == nullptr);  // a single point draws no line
+      continue;
+    }
+    REQUIRE(trail != nullptr);
+    // many more points than frames: the log's samples, thinned to half a pixel
+    CHECK(trail->points.size() > 4 * (j + 1));
+    // it starts at the first logged endpoint
+    const Eigen::Vector2d p0 = endpoint_position(arm, q2(0.0, 0.4));
+    CHECK_THAT(trail->points.front().x, WithinAbs(p0.x(), kFkTol));
+  }
+  SECTION("at 2 fps the trail is still the smooth arc of the log") {
+    // The tip moves on a circle. Between frames 0.5 rad apart a chord misses the arc by ~7 px
+    // at its middle; the trail from the log's samples stays on it within 0.05 px.
+    SceneOptions slow;
+    slow.fps = 2.0;
+    FrameSequence seq2(in, slow, kMetrics);
+    const double radius = endpoint_position(arm, q2(0.0, 0.4)).norm();
+    const double px = seq2.setup().view.scale;
+    Scene sc;
+    for (std::size_t j = 1; j < seq2.times().size(); ++j) {
+      seq2.build(j, sc);
+      const Polyline* trail = trail_of(sc);
+      REQUIRE(trail != nullptr);
+      CHECK(trail->points.size() > 10 * j);
+      for (std::size_t k = 0; k + 1 < trail->points.size(); ++k) {
+        const Vec2 a = trail->points[k], b = trail->points[k + 1];
+        CHECK(std::abs(std::hypot(a.x, a.y) - radius) * px < 1e-6);
+        CHECK(std::abs(std::hypot((a.x + b.x) / 2, (a.y + b.y) / 2) - radius) * px < 0.05);
+      }
+    }
   }
   const std::vector<double>& ft = seq.times();
   // the newest trail point is the current endpoint
@@ -289,4 +324,74 @@ TEST_CASE("steady-state frames reuse the scene's storage", "[scene]") {
   const Vec2* data = ref->points.data();
   seq.build(2, scene);
   CHECK(std::get_if<Polyline>(&scene.items[0])->points.data() == data);
+}
+
+namespace {
+
+// Distance (px) from point p to segment a–b.
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len2 = dx * dx + dy * dy;
+  const double u =
+      len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy));
+}
+
+// Whether the pixel box comes within `clearance` px of segment a–b: the segment's distance to
+// the box is the least over a fine grid of the box's points (0.25 px).
+bool box_near_segment(const LabelBox& box, Vec2 a, Vec2 b, double clearance) {
+  for (double x = box.min.x; x <= box.max.x; x += 0.25)
+    for (double y = box.min.y; y <= box.max.y; y += 0.25)
+      if (distance_to_segment({x, y}, a, b) < clearance) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("the disturbance label stays off the links", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  // The arm bent up, the force pointing from the tip back along link 2 towards the elbow: the
+  // place beyond the arrow's end lies on that link.
+  const Eigen::VectorXd q = q2(0.3, 1.2);
+  Kinematics kin(arm);
+  forward_kinematics(arm, kin, q);
+  const Eigen::Vector2d along = (kin.joint_pos.col(1) - kin.joint_pos.col(2)).normalized();
+  const StateLog log = make_log(
+      arm, 0.5, [&](double) { return q; }, [&](double) { return Eigen::Vector2d(5.0 * along); });
+  RenderInput in = input_for(log);
+  SceneOptions opt;
+  FrameSequence seq(in, opt, kMetrics);
+  Scene scene;
+  seq.build(3, scene);
+  const FrameSetup& setup = seq.setup();
+  const double size = 0.9 * setup.style.font_px;
+  const double clearance = setup.style.link_px / 2;
+  const auto links_near = [&](const LabelBox& box) {
+    for (int j = 0; j < arm.dof(); ++j)
+      if (box_near_segment(box, setup.view.to_pixel(to_vec2(kin.joint_pos.col(j))),
+                           setup.view.to_pixel(to_vec2(kin.joint_pos.col(j + 1))), clearance))
+        return true;
+    return false;
+  };
+  const Text* label = nullptr;
+  for (const Text* t : items_of<Text>(scene))
+    if (t->color == palette::force) label = t;
+  REQUIRE(label != nullptr);
+  CHECK(label->text == "5.00 N");
+  const double w = kMetrics.width(label->text, size), h = kMetrics.line_height(size);
+  const LabelBox box = label_box({label->anchor, label->halign, label->valign}, w, h);
+  CHECK_FALSE(links_near(box));
+  // the naive place, beyond the arrow's end along the arrow, does touch link 2
+  const auto arrows = items_of<Arrow>(scene);
+  REQUIRE(arrows.size() == 1);
+  const Vec2 end = setup.view.to_pixel(arrows[0]->to);
+  const Vec2 tip = setup.view.to_pixel(arrows[0]->from);
+  const double len = std::hypot(end.x - tip.x, end.y - tip.y);
+  const Vec2 d{(end.x - tip.x) / len, (end.y - tip.y) / len};
+  const double gap = setup.style.force_label_gap_px;
+  const LabelBox naive = label_box(label_towards({end.x + gap * d.x, end.y + gap * d.y}, d), w, h);
+  CHECK(links_near(naive));
+  // and the label is still beside the arrow's end
+  CHECK(std::hypot((box.min.x + box.max.x) / 2 - end.x, (box.min.y + box.max.y) / 2 - end.y) <
+        gap + w + h);
 }

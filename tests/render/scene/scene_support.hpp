@@ -81,7 +81,9 @@ inline RenderInput input_for(const StateLog& log) {
                  .targets = {},
                  .scenario_name = {},
                  .controller = {},
-                 .tau_max = {}};
+                 .tau_max = {},
+                 .disturbances = {},
+                 .thresholds = {}};
   in.scenario_name = "reach";
   in.controller = "computed_torque";
   return in;
