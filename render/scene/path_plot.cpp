@@ -121,22 +121,12 @@ void add_target_marks(const RenderInput& input, PlotSpec& spec, std::vector<Lege
 // The box of the series and `include` points (start, targets, reference, path) grown by the
 // zoom margin on each side, as two more include points.
 void add_zoom_margin(PlotSpec& spec) {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  const auto take = [&](Vec2 p) {
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  };
-  for (const Series& s : spec.series)
-    for (const Vec2& p : s.points)
-      take(p);
-  for (const Vec2& p : spec.include)
-    take(p);
-  if (!(x1 >= x0 && y1 >= y0)) return;
-  const double m = std::max(kZoomMarginMin, kZoomMargin * std::max(x1 - x0, y1 - y0));
-  spec.include.push_back({x0 - m, y0 - m});
-  spec.include.push_back({x1 + m, y1 + m});
+  const Box b = data_extent(spec);
+  if (b.empty()) return;
+  const double m =
+      std::max(kZoomMarginMin, kZoomMargin * std::max(b.max.x - b.min.x, b.max.y - b.min.y));
+  spec.include.push_back({b.min.x - m, b.min.y - m});
+  spec.include.push_back({b.max.x + m, b.max.y + m});
 }
 
 // The largest distance between the endpoint path and the reference at the same sample (m).
@@ -172,8 +162,9 @@ std::optional<PlotSpec> path_error_spec(const RenderInput& input, const SceneOpt
                 .y_label = "y [m]",
                 .equal_aspect = true};
   spec.series.push_back(reference_series(input, st));
-  Series magnified{
-      .label = "endpoint path, deviation " + times, .color = palette::path, .width_px = st.line_px};
+  Series magnified{.label = "endpoint path, deviation " + times,
+                   .color = palette::cycle(0),
+                   .width_px = st.line_px};
   for (std::size_t k = 0; k < path.points.size(); ++k) {
     const Eigen::Vector2d r = input.reference[k];
     const Vec2 p = path.points[k];

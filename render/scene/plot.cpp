@@ -135,21 +135,23 @@ void pad_range(double& lo, double& hi) {
 
 }  // namespace
 
-PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+Box data_extent(const PlotSpec& spec) {
+  Box box = Box::none();
   const auto take = [&](Vec2 p) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
-    x0 = std::min(x0, p.x);
-    x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
+    if (std::isfinite(p.x) && std::isfinite(p.y)) box.add(p);
   };
   for (const Series& s : spec.series)
     for (const Vec2& p : s.points)
       take(p);
   for (const Vec2& p : spec.include)
     take(p);
-  if (!(x1 >= x0)) x0 = x1 = y0 = y1 = 0.0;
+  return box;
+}
+
+PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics) {
+  const Box extent = data_extent(spec);
+  double x0 = extent.min.x, x1 = extent.max.x, y0 = extent.min.y, y1 = extent.max.y;
+  if (extent.empty()) x0 = x1 = y0 = y1 = 0.0;
   pad_range(x0, x1);
   pad_range(y0, y1);
 

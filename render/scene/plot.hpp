@@ -113,6 +113,9 @@ struct PlotLayout {
   View view() const;
 };
 
+/// The box of the finite points of spec's series and `include` (Box::none() when none).
+Box data_extent(const PlotSpec& spec);
+
 /// The layout `plot_scene` uses for `spec`.
 PlotLayout plot_layout(const PlotSpec& spec, const TextMetrics& metrics);
 

@@ -147,18 +147,20 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
   CHECK(r.frames == 61);
   CHECK(progress_calls == 61);
   CHECK(progress_total == 61);
-  REQUIRE(r.files.size() == 61 + 1 + 3);
+  REQUIRE(r.files.size() == 61 + 1 + 5);
   CHECK(r.files.front() == "frames/frame_00000.png");
   CHECK(r.files[60] == "frames/frame_00060.png");
   CHECK(r.files[61] == "path.png");
   CHECK(r.files[62] == "plots/joint_error.png");
   CHECK(r.files[63] == "plots/endpoint_error.png");
   CHECK(r.files[64] == "plots/torque.png");
+  CHECK(r.files[65] == "plots/joint_angle.png");
+  CHECK(r.files[66] == "plots/path_error.png");  // the reach tracks within a pixel of path.png
   for (const fs::path& f : r.files)
     CHECK(fs::is_regular_file(dir.path / f));
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.png"));
   CHECK_FALSE(r.renderer.empty());
-  CHECK(r.canvas.images == 65);
+  CHECK(r.canvas.images == 67);
   CHECK(r.wall_seconds > 0.0);
 
   // The same layout the renderer used: its view depends on the canvas font's metrics.
@@ -257,7 +259,7 @@ TEST_CASE("render_run is deterministic and counts frames by fps", "[render_run]"
     TempDir c("render_noframes");
     const RenderResult r = render_run(fx.input, opt, c.path);
     CHECK(r.frames == 0);
-    CHECK(r.files.size() == 4);
+    CHECK(r.files.size() == 6);
     CHECK_FALSE(fs::exists(c.path / "frames"));
   }
 }

@@ -318,7 +318,9 @@ TEST_CASE("a log without an embedded scenario is drawn and measured from its arm
   CHECK_THAT(rend.err, Catch::Contains("no embedded scenario"));
   CHECK(count_files(dir / "demo/frames", ".png") == 21);
   CHECK(fs::exists(dir / "demo/path.png"));
-  CHECK(!fs::exists(dir / "demo/plots"));  // no error, reference or torque channel to plot
+  // no error, reference or torque channel to plot: only the joint angles, which every log has
+  CHECK(count_files(dir / "demo/plots", ".png") == 1);
+  CHECK(fs::exists(dir / "demo/plots/joint_angle.png"));
   const auto rep = test::run_skelarm({"report", demo.string(), "--out", "demo", "--quiet"}, dir);
   INFO(rep.err);
   REQUIRE(rep.exit_code == 0);

@@ -26,13 +26,27 @@ using namespace skelarm;
 using namespace skelarm::render;
 using namespace skelarm::render::test;
 
-TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]") {
-  const ArmModel arm = default_two_link_arm();
-  const StateLog log =
-      make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.1 * t, 1.0 - 0.2 * t); });
+namespace {
+
+// q1 rising, q2 falling for 2 s: a short stroke of the tip far from the base.
+StateLog reach_log(const ArmModel& arm) {
+  return make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.1 * t, 1.0 - 0.2 * t); });
+}
+
+// The log with a straight reference to (0.55, 1.21) and a target there.
+RenderInput reach_input(const StateLog& log, const ArmModel& arm) {
   RenderInput in = input_for(log);
   in.reference = line_reference(log, arm);
   in.targets.push_back({Eigen::Vector2d(0.55, 1.21), 0.02, "", colors::purple});
+  return in;
+}
+
+}  // namespace
+
+TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = reach_log(arm);
+  const RenderInput in = reach_input(log, arm);
   SceneOptions opt;
   opt.ghosts = 4;
   const PlotSpec spec = path_plot_spec(in, opt);
@@ -84,6 +98,17 @@ TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]
   const Scene scene = plot_scene(spec, ApproxTextMetrics{}, &L);
   CHECK(L.x_min <= 0.55 - 0.02);
   CHECK(L.y_max >= 1.21 + 0.02);
+}
+
+TEST_CASE("path.png zooms to the motion and clips the ghosts", "[scene]") {
+  const ArmModel arm = default_two_link_arm();
+  const StateLog log = reach_log(arm);
+  const RenderInput in = reach_input(log, arm);
+  SceneOptions opt;
+  opt.ghosts = 4;
+  const PlotSpec spec = path_plot_spec(in, opt);
+  PlotLayout L;
+  const Scene scene = plot_scene(spec, ApproxTextMetrics{}, &L);
   // zoomed to the motion: the base (0, 0) is outside, the box hugs path, reference and target
   // with a margin of 10 % of the motion's larger side (plus the 5 % axis padding)
   CHECK(L.x_min > 0.0);
@@ -130,8 +155,7 @@ TEST_CASE("path.png: equal aspect, metres, ghosts, markers and legend", "[scene]
 TEST_CASE("path_error.png: the deviation magnified by a power of ten when below a pixel",
           "[scene]") {
   const ArmModel arm = default_two_link_arm();
-  const StateLog log =
-      make_log(arm, 2.0, [](double t) { return q2(0.6 + 0.1 * t, 1.0 - 0.2 * t); });
+  const StateLog log = reach_log(arm);
   RenderInput in = input_for(log);
   SceneOptions opt;
   // The reference is the path itself shifted by d along y: a deviation of exactly d.
