@@ -2,6 +2,7 @@
 
 #include "render/scene/plot_marks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -13,6 +14,9 @@ namespace {
 
 // Legend rows of bands are drawn as a wide line sample with no points (nothing is plotted).
 constexpr double kBandSamplePx = 8.0;
+// A level more than this many times the curve's peak |y| is not drawn (it would flatten the
+// curve): its legend row says "(off the scale)" instead.
+constexpr double kFarAbove = 3.0;
 
 // The windows where the log's 2-column f_ext is non-zero.
 std::vector<TimeWindow> windows_of_f_ext(const StateLog& log) {
@@ -77,10 +81,33 @@ std::string format_bound(double value) {
   return buf;
 }
 
+bool far_above(double level, std::span<const Vec2> curve) {
+  double peak = 0.0;
+  for (const Vec2& p : curve)
+    if (std::isfinite(p.y)) peak = std::max(peak, std::abs(p.y));
+  return peak > 0.0 && std::abs(level) > kFarAbove * peak;
+}
+
+void add_level(const std::string& label, double level, const Series& style,
+               std::span<const Vec2> curve, double t0, double t1, PlotSpec& spec) {
+  Series line = style;
+  line.label = label;
+  if (far_above(level, curve))
+    line.label += " (off the scale)";
+  else
+    line.points = {{t0, level}, {t1, level}};
+  spec.series.push_back(std::move(line));
+}
+
 void add_bound(const PlotThreshold& threshold, const BoundStyle& style, std::span<const Vec2> curve,
                double t0, double t1, PlotSpec& spec) {
   const double b = style.scale * threshold.bound;
   const std::string label = threshold.metric + " ≤ " + format_bound(threshold.bound);
+  const Series line{.color = palette::threshold, .width_px = 1.2, .dash_px = 7.0, .gap_px = 3.0};
+  if (far_above(b, curve)) {
+    add_level(label, b, line, curve, t0, t1, spec);
+    return;
+  }
   for (const double sign : {1.0, -1.0}) {
     if (sign < 0 && !style.symmetric) break;
     spec.series.push_back({.label = sign > 0 ? label : std::string(),

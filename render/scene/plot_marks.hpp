@@ -41,11 +41,21 @@ struct BoundStyle {
   bool mark_cross{false};  ///< mark where `curve` first exceeds the bound
 };
 
-/// A dashed horizontal line labelled "METRIC ≤ BOUND" across [t0, t1] for `threshold`, and,
+/// A dashed horizontal line labelled "METRIC ≤ BOUND" across [t0, t1] for `threshold` (only a
+/// legend row when far_above the curve), and,
 /// when style.mark_cross and |curve| (curve's y, in plot units) exceeds the bound, a note at
 /// the first crossing "exceeds at t = T s" (at −bound when the curve is negative there).
 void add_bound(const PlotThreshold& threshold, const BoundStyle& style, std::span<const Vec2> curve,
                double t0, double t1, PlotSpec& spec);
+
+/// Whether |level| is more than 3 × the largest |y| of `curve` (a non-zero curve): drawn, it
+/// would flatten the curve.
+bool far_above(double level, std::span<const Vec2> curve);
+
+/// A horizontal line at `level` over [t0, t1] styled as `style` and labelled `label`; when
+/// far_above(level, curve) only its legend row, labelled "LABEL (off the scale)".
+void add_level(const std::string& label, double level, const Series& style,
+               std::span<const Vec2> curve, double t0, double t1, PlotSpec& spec);
 
 /// Whether `metric` begins with `prefix` (e.g. "endpoint_error.").
 bool metric_in(const std::string& metric, const std::string& prefix);

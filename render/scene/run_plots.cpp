@@ -112,20 +112,17 @@ std::optional<RunPlot> joint_error_plot(const RenderInput& in, int width, int he
   return p;
 }
 
-// The target tolerance as a dotted line on the endpoint error plot (the first target's; every
-// distinct one when targets differ).
-void add_tolerance(const RenderInput& in, PlotSpec& spec) {
+// The target tolerance as a dotted line on the endpoint error plot (every distinct one; only a
+// legend row when far above the error curve).
+void add_tolerance(const RenderInput& in, std::span<const Vec2> norm, PlotSpec& spec) {
   const auto [t0, t1] = time_span(*in.log);
   std::vector<double> drawn;
   for (const TargetMark& m : in.targets) {
     if (std::find(drawn.begin(), drawn.end(), m.tolerance) != drawn.end()) continue;
     drawn.push_back(m.tolerance);
-    spec.series.push_back({.label = "target tolerance " + format_bound(m.tolerance) + " m",
-                           .points = {{t0, m.tolerance}, {t1, m.tolerance}},
-                           .color = m.color,
-                           .width_px = 1.2,
-                           .dash_px = 2.0,
-                           .gap_px = 3.0});
+    add_level("target tolerance " + format_bound(m.tolerance) + " m", m.tolerance,
+              {.color = m.color, .width_px = 1.2, .dash_px = 2.0, .gap_px = 3.0}, norm, t0, t1,
+              spec);
   }
 }
 
@@ -155,7 +152,7 @@ std::optional<RunPlot> endpoint_error_plot(const RenderInput& in, int width, int
   p.spec.series = {std::move(ex), std::move(ey), std::move(norm)};
   const std::vector<Vec2> norm_points = p.spec.series.back().points;
   add_thresholds(in, "endpoint_error.", "endpoint_error.max_norm", {}, norm_points, p.spec);
-  add_tolerance(in, p.spec);
+  add_tolerance(in, norm_points, p.spec);
   return p;
 }
 

@@ -256,7 +256,17 @@ TEST_CASE("run plots: threshold bounds, tolerance and the first crossing", "[sce
   SECTION("a curve below its bound gets no mark") {
     in.thresholds = {{.metric = "joint_error.max_norm", .bound = 1.0}};
     const std::vector<RunPlot> below = run_plots(in, 640, 480);
-    CHECK(plot_named(below, "plots/joint_error.png").spec.notes.empty());
+    const PlotSpec& low = plot_named(below, "plots/joint_error.png").spec;
+    CHECK(low.notes.empty());
+    // 1.0 is 100× the curve's peak (0.01): a legend row only, the axes stay on the data
+    CHECK(series_named(low, "joint_error.max_norm ≤ 1 (off the scale)").points.empty());
+    CHECK(plot_layout(low, kMetrics).y_max < 0.05);
+  }
+  SECTION("a bound within 3× the curve's peak is drawn") {
+    in.thresholds = {{.metric = "joint_error.max_norm", .bound = 0.029}};
+    const std::vector<RunPlot> near = run_plots(in, 640, 480);
+    const PlotSpec& spec = plot_named(near, "plots/joint_error.png").spec;
+    CHECK(series_named(spec, "joint_error.max_norm ≤ 0.029").points.size() == 2);
   }
 }
 
