@@ -154,7 +154,7 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
   CHECK(progress_calls == 61);
   CHECK(progress_total == 61);
   // Frames, then each picture as PNG and SVG (the same scene written twice).
-  REQUIRE(r.files.size() == 61 + 2 * (1 + 3));
+  REQUIRE(r.files.size() == 61 + 2 * (1 + 5));
   CHECK(r.files.front() == "frames/frame_00000.png");
   CHECK(r.files[60] == "frames/frame_00060.png");
   CHECK(r.files[61] == "path.png");
@@ -165,12 +165,14 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
   CHECK(r.files[66] == "plots/endpoint_error.svg");
   CHECK(r.files[67] == "plots/torque.png");
   CHECK(r.files[68] == "plots/torque.svg");
+  CHECK(r.files[69] == "plots/joint_angle.png");
+  CHECK(r.files[71] == "plots/path_error.png");  // the reach tracks within a pixel of path.png
   for (const fs::path& f : r.files)
     CHECK(fs::is_regular_file(dir.path / f));
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.png"));
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.svg"));
   CHECK_FALSE(r.renderer.empty());
-  CHECK(r.canvas.images == 65);
+  CHECK(r.canvas.images == 67);
   CHECK(r.wall_seconds > 0.0);
 
   // The same layout the renderer used: its view depends on the canvas font's metrics.
@@ -290,7 +292,7 @@ TEST_CASE("render_run is deterministic and counts frames by fps", "[render_run]"
     TempDir c("render_noframes");
     const RenderResult r = render_run(fx.input, opt, c.path);
     CHECK(r.frames == 0);
-    CHECK(r.files.size() == 2 * 4);
+    CHECK(r.files.size() == 2 * 6);
     CHECK_FALSE(fs::exists(c.path / "frames"));
     // A plot this log has no data for, left by an earlier rendering, goes in both forms.
     std::ofstream(c.path / "plots/mpc_solve_time.png") << "old";

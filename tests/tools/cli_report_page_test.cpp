@@ -35,13 +35,13 @@ TEST_CASE("the default run's report.html inlines its SVG figures and stays withi
   const std::string html = test::read_text(run / "report.html");
   INFO("report.html " << html.size() << " bytes");
   CHECK(fs::file_size(run / "report.html") <= kDefaultReportBudget);
-  // path.svg and the three plots, each beside its PNG, each inlined instead of the PNG.
-  for (const char* svg :
-       {"path.svg", "plots/joint_error.svg", "plots/endpoint_error.svg", "plots/torque.svg"}) {
+  // path.svg and the five plots, each beside its PNG, each inlined instead of the PNG.
+  for (const char* svg : {"path.svg", "plots/joint_error.svg", "plots/endpoint_error.svg",
+                          "plots/torque.svg", "plots/joint_angle.svg", "plots/path_error.svg"}) {
     INFO(svg);
     CHECK(fs::is_regular_file(run / svg));
     CHECK(html.find(std::string(svg) + ": ") != std::string::npos);
   }
-  CHECK(occurrences(html, "<svg ") == 4);
+  CHECK(occurrences(html, "<svg ") == 6);
   CHECK(html.find("Images left out") == std::string::npos);
 }
