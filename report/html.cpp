@@ -180,8 +180,15 @@ std::string img_tag(const Embedded& e, std::string_view alt, std::string_view at
 /// What a plot shows, by the file stem render/ gives it; unknown plots get their file name.
 std::string plot_caption(const std::string& stem) {
   if (stem == "joint_error") return "Joint tracking error q_ref − q of each joint vs time.";
-  if (stem == "endpoint_error") return "Endpoint tracking error p − p_r (x, y, norm) vs time.";
+  if (stem == "endpoint_error") return "Endpoint tracking error p_r − p (x, y, norm) vs time.";
+  if (stem == "joint_angle")
+    return "Joint angles q (solid) against q_ref (dashed) with the joint limits and the time "
+           "at a stop shaded.";
   if (stem == "torque") return "Joint torques τ vs time.";
+  if (stem == "f_ext") return "External force on the tip (x, y, norm) vs time.";
+  if (stem == "path_error")
+    return "The endpoint path about the reference with its deviation magnified (the factor is "
+           "in the title).";
   if (stem == "mpc_solve_time") return "MPC solve time per control step.";
   return "Plot " + stem + ".";
 }
@@ -542,11 +549,15 @@ std::optional<std::string> figure_picture(const fs::path& png, const std::string
   return std::nullopt;
 }
 
-std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
+std::string figures_section(const fs::path& run_dir, const std::string& reference_note,
+                            ReportStats& stats) {
   std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n";
   out +=
-      "<p class=\"note\">Click a figure (or focus it and press Enter) to enlarge it; Escape "
-      "closes.</p>\n<div class=\"figures\">\n";
+      "<p class=\"note\">Every error is reference minus actual (q_ref − q, p_r − p). Click a "
+      "figure (or focus it and press Enter) to enlarge it; Escape closes.</p>\n";
+  if (!reference_note.empty())
+    out += "<p class=\"note\" id=\"reference-note\">" + esc(reference_note) + "</p>\n";
+  out += "<div class=\"figures\">\n";
   int shown = 0;
   std::string file;
   if (auto pic = figure_picture(run_dir / "path.png", "path.png", "endpoint path", stats,
@@ -560,8 +571,10 @@ std::string figures_section(const fs::path& run_dir, ReportStats& stats) {
   for (const fs::path& png : list_plots(run_dir)) {
     const std::string name = "plots/" + png.filename().string();
     if (auto pic = figure_picture(png, name, name, stats, stats.plot_bytes, file)) {
+      std::string caption = plot_caption(png.stem().string());
+      if (png.stem() == "joint_error" && !reference_note.empty()) caption += " " + reference_note;
       out += "<figure class=\"plot zoom\" tabindex=\"0\">" + *pic + "<figcaption>" + esc(file) +
-             ": " + esc(plot_caption(png.stem().string())) + "</figcaption></figure>\n";
+             ": " + esc(caption) + "</figcaption></figure>\n";
       ++shown;
     }
   }
@@ -886,7 +899,7 @@ std::string report_html(const ReportPage& page, ReportStats* stats_out) {
 
   std::string frame_data;
   const std::string animation = animation_section(page, stats, frame_data);
-  const std::string figures = figures_section(page.run_dir, stats);
+  const std::string figures = figures_section(page.run_dir, page.reference_note, stats);
 
   std::string out = detail::page_open(title, kPlayerCss);
   out += "<main>\n<header><h1>" + esc(title) + "</h1><span class=\"badge " +

@@ -20,6 +20,9 @@ struct ReportPage {
   /// the times are spread evenly over [0, run.final_time] and the page says they are approximate.
   std::vector<double> frame_times{};
   std::string title{};  ///< page title; empty = "skelarm report — <scenario>"
+  /// Why the joint error ripples (RunFacts::reference_note), added to its plot's caption and
+  /// the figures' note; empty = nothing to say.
+  std::string reference_note{};
 };
 
 /// What went into a page, by size (bytes of base64 text in the page).

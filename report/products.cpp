@@ -120,7 +120,8 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
   const ReportPage page{.metrics = outcome.metrics,
                         .scenario_toml = request.context.scenario_toml,
                         .run_dir = request.images_dir,
-                        .frame_times = request.frame_times};
+                        .frame_times = request.frame_times,
+                        .reference_note = facts.reference_note};
   io::write_file_atomically(dir / "report.html", report_html(page), "report.html");
   return outcome;
 }

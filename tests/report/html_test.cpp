@@ -402,3 +402,22 @@ TEST_CASE("the page's own text and code are small next to its images", "[html][s
   CHECK(text < kTextBudget);
   CHECK(stats.frames_shown == 61);
 }
+
+TEST_CASE("the sign convention is stated once, and the reference note captions the joint error",
+          "[html][report]") {
+  const fs::path dir = make_run_folder("reference_note", 2);
+  ReportPage page = page_for(dir);
+  const std::string plain = report_html(page);
+  CHECK(count(plain, "reference minus actual") == 1);
+  CHECK(plain.find("id=\"reference-note\"") == std::string::npos);
+  CHECK(plain.find("p − p_r") == std::string::npos);  // the old sign
+
+  page.reference_note = "The reference is interpolated linearly between samples.";
+  const std::string noted = report_html(page);
+  CHECK(count(noted, "id=\"reference-note\"") == 1);
+  // In the note above the figures and in the joint-error plot's caption, nowhere else.
+  CHECK(count(noted, "The reference is interpolated linearly between samples.") == 2);
+  const std::size_t caption = noted.find("plots/joint_error.png: Joint tracking error");
+  REQUIRE(caption != std::string::npos);
+  CHECK(noted.find("interpolated linearly", caption) < noted.find("</figcaption>", caption));
+}
