@@ -88,9 +88,28 @@ for t in $targets; do
   fi
 done
 
+# The finding in short, last, where a log that keeps only its head and tail still shows it:
+# the target's own message (oracle failure, uncaught exception, sanitizer report) and the
+# reproducer as base64, so it can be rebuilt where the artifact folder is out of reach
+# (printf %s | base64 -d > crash).
+summarise_finding() {
+  local t="$1" f
+  echo "-- ${t}_fuzz: what it reported"
+  grep -m 8 -E 'ORACLE FAILURE|terminate called|what\(\)|ERROR: |runtime error|SUMMARY' \
+    "$work/$t.log" | cut -c1-400 || true
+  for f in "$artifacts/${t}-"*; do
+    [ -f "$f" ] || continue
+    [ "$(stat -c %s "$f")" -le 8192 ] || { echo "-- $(basename "$f"): $(stat -c %s "$f") bytes"; continue; }
+    echo "-- $(basename "$f") as base64:"
+    base64 -w 0 "$f"
+    echo
+  done
+}
+
 if [ "${#failed[@]}" -ne 0 ]; then
   echo "== fuzzing found problems in: ${failed[*]} (reproducers in $artifacts;" \
        "re-run one with: $build/tests/fuzz/<target>_fuzz <file>)"
+  for t in "${failed[@]}"; do summarise_finding "$t"; done
   exit 1
 fi
 echo "== fuzzing: no findings"
