@@ -215,6 +215,35 @@ const char* verdict(const Json& m) {
   return bool_at(m, "run.diverged", false) ? "DIVERGED" : "FAIL";
 }
 
+// One threshold-table row per baseline comparison: "baseline:METRIC", the baseline value and
+// margin as the bound, the new value, the change in % in the message.
+std::string baseline_rows(const Json& m) {
+  const Json* b = find_path(m, "baseline");
+  if (!b || !b->is_object() || !b->contains("metrics")) return {};
+  std::string out;
+  for (const auto& [metric, r] : (*b)["metrics"].items()) {
+    const bool ok = bool_at(r, "passed", false);
+    const std::string status = string_at(r, "status");
+    const Json* base = find_path(r, "baseline");
+    const Json* value = find_path(r, "value");
+    const Json* change = find_path(r, "change");
+    const Json* margin = find_path(r, "margin");
+    const auto text = [](const Json* v) {
+      return v && !v->is_null() ? readable(*v, "") : std::string("n/a");
+    };
+    out += std::string("<tr class=\"") + (ok ? "pass" : "fail") + " baseline\"><td><code>" +
+           esc("baseline:" + metric) + "</code></td><td class=\"num\">&le; " + esc(text(base)) +
+           " +" + esc(text(margin)) + " %</td><td class=\"num\">" + esc(text(value)) +
+           "</td><td><span class=\"badge " + (ok ? "pass" : "fail") + "\">" +
+           (status == "new" ? "NEW"
+            : ok            ? "PASS"
+                            : "FAIL") +
+           "</span></td><td>change " + esc(text(change)) + " %: " + esc(string_at(r, "message")) +
+           "</td><td>baseline " + esc(string_at(*b, "file")) + "</td></tr>\n";
+  }
+  return out;
+}
+
 std::string summary_section(const Json& m) {
   const bool passed = bool_at(m, "passed", false);
   std::string out = "<section id=\"summary\" class=\"summary\">\n<h2>Summary</h2>\n";
@@ -226,7 +255,8 @@ std::string summary_section(const Json& m) {
                          {"Status", "run.status", ""},
                          {"Simulated time", "run.final_time", "s"},
                          {"Time step", "run.dt", "s"},
-                         {"Recorded frames", "run.frames", ""}});
+                         {"Recorded frames", "run.frames", ""},
+                         {"metrics.json schema version", "schema_version", ""}});
 
   // Headline figures: catalogued metrics, shown with their path and the catalogue's unit.
   static const std::pair<std::string_view, std::string_view> headline[] = {
@@ -255,13 +285,14 @@ std::string summary_section(const Json& m) {
 
   out += "<h3>Thresholds</h3>\n";
   const Json* th = find_path(m, "thresholds");
-  if (!th || !th->is_array() || th->empty()) {
+  const std::string baseline = baseline_rows(m);
+  if ((!th || !th->is_array() || th->empty()) && baseline.empty()) {
     out += "<p class=\"note\">No thresholds were set for this run.</p>\n";
   } else {
     out +=
         "<table id=\"thresholds\"><thead><tr><th>Metric</th><th>Bound</th><th>Value</th>"
         "<th>Result</th><th>Message</th><th>Source</th></tr></thead><tbody>\n";
-    for (const Json& t : *th) {
+    for (const Json& t : th && th->is_array() ? *th : Json::array()) {
       const bool ok = bool_at(t, "passed", false);
       const std::string op = string_at(t, "op");
       const Json* bound = find_path(t, "bound");
@@ -279,7 +310,7 @@ std::string summary_section(const Json& m) {
              (ok ? "PASS" : "FAIL") + "</span></td><td>" + esc(string_at(t, "message")) +
              "</td><td>" + esc(string_at(t, "source")) + "</td></tr>\n";
     }
-    out += "</tbody></table>\n";
+    out += baseline + "</tbody></table>\n";
   }
   return out + "</section>\n";
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -538,6 +539,51 @@ std::optional<MpcMetrics> mpc_metrics(const StateLog& log, Reasons& why) {
   return mpc;
 }
 
+/// Whether joint j of the frames k0.. of q (width n) sits within kPinnedLimitDistance of one limit
+/// throughout; that limit's name and value.
+std::optional<std::pair<const char*, double>> held_limit(const Link& link, const double* q,
+                                                         std::size_t k0, std::size_t frames,
+                                                         std::size_t n, std::size_t j) {
+  bool at_min = true, at_max = true;
+  for (std::size_t k = k0; k < frames; ++k) {
+    const double v = q[k * n + j];
+    at_min = at_min && std::abs(v - link.q_min) <= kPinnedLimitDistance;
+    at_max = at_max && std::abs(v - link.q_max) <= kPinnedLimitDistance;
+  }
+  if (at_min) return std::pair{"lower", link.q_min};
+  if (at_max) return std::pair{"upper", link.q_max};
+  return std::nullopt;
+}
+
+/// The pinned rule (metrics.hpp): the reason naming the first pinned joint, or nullopt.
+std::optional<std::string> pinned_reason(const MetricsInput& in, const Channels& c) {
+  if (in.status == RunStatus::diverged || c.tau < 0) return std::nullopt;
+  const std::size_t frames = in.log.frames(), n = static_cast<std::size_t>(in.arm.dof());
+  const std::size_t window = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(kPinnedWindowFraction * static_cast<double>(frames))));
+  const std::size_t k0 = frames - std::min(window, frames);
+  const double* q = in.log.raw(c.q).data();
+  const double* tau = in.log.raw(c.tau).data();
+  const double bound = kPinnedTorqueFactor * gravity_torque_scale(in.arm);
+  if (!(bound > 0)) return std::nullopt;  // a massless arm has no scale: never pinned
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto limit = held_limit(in.arm.link(static_cast<int>(j)), q, k0, frames, n, j);
+    if (!limit) continue;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t k = k0; k < frames; ++k)
+      least = std::min(least, std::abs(tau[k * n + j]));
+    if (!(least > bound)) continue;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "joint %zu is pinned at its %s limit (%.4g rad) over the last %.4g s with "
+                  "|tau| >= %.4g N·m, above %g x the gravity torque scale sum(m g l) = %.4g N·m",
+                  j + 1, limit->first, limit->second, in.log.time()[frames - 1] - in.log.time()[k0],
+                  least, kPinnedTorqueFactor, gravity_torque_scale(in.arm));
+    return std::string(text);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Metrics compute_metrics(const MetricsInput& in) {
@@ -549,6 +595,10 @@ Metrics compute_metrics(const MetricsInput& in) {
   if (m.context.created_at.empty()) m.context.created_at = io::utc_timestamp_now();
   m.scenario_sha256 = sha256_hex(m.context.scenario_toml);
   m.run = run_metrics(in, in.log.time(), why);
+  if (std::optional<std::string> pinned = pinned_reason(in, c)) {
+    m.run.pinned = true;
+    m.run.reason = std::move(*pinned);
+  }
   m.joint_error = joint_error(in.log, c, n, why);
   const EndpointPath path = endpoint_path(in.arm, in.log, c.q);
   m.endpoint_error = endpoint_error(in, c, path, why);
@@ -560,6 +610,14 @@ Metrics compute_metrics(const MetricsInput& in) {
   keep_finite(m.endpoint.min_error, "endpoint.min_error", why);
   keep_finite(m.ik.max_residual, "ik.max_residual", why);
   return m;
+}
+
+double gravity_torque_scale(const ArmModel& arm) {
+  const double g = arm.gravity().norm() > 0 ? arm.gravity().norm() : 9.81;
+  double scale = 0;
+  for (const Link& link : arm.links())
+    scale += link.mass * g * link.length;
+  return scale;
 }
 
 std::string unavailable_reason(const Metrics& m, std::string_view path) {

@@ -158,8 +158,24 @@ struct RunMetrics {
   double duration{0};    ///< s
   double dt{0};          ///< s
   double final_time{0};  ///< s, the last frame's time
+  /// The arm ended pinned at a joint stop under a torque far above the model's scale (see
+  /// pinned_rule below); status stays `ok`, metrics.json writes "pinned".
+  bool pinned{false};
   bool diverged() const { return status == RunStatus::diverged; }
+  /// Diverged or pinned: the run fails its gate whatever the thresholds say.
+  bool failed() const { return diverged() || pinned; }
+  /// "ok", "diverged" or "pinned", as metrics.json's run.status writes it.
+  const char* status_name() const { return pinned ? "pinned" : to_string(status); }
 };
+
+/// The pinned rule: over the last kPinnedWindowFraction of the run's frames (at least one) a
+/// joint stays within kPinnedLimitDistance of one of its limits and every |τ_j| there exceeds
+/// kPinnedTorqueFactor × Σ m_i g l_i (g = |gravity| of the model, 9.81 m/s² when it has none).
+inline constexpr double kPinnedWindowFraction = 0.1;
+inline constexpr double kPinnedLimitDistance = 1e-3;  ///< rad
+inline constexpr double kPinnedTorqueFactor = 100.0;
+/// The gravity torque scale Σ m_i g l_i (N·m) of `arm` used by the pinned rule.
+double gravity_torque_scale(const ArmModel& arm);
 
 /// All metrics of a run.
 struct Metrics {

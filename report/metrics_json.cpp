@@ -103,7 +103,7 @@ json context_block(const Metrics& m) {
 json run_block(const Metrics& m) {
   const RunMetrics& r = m.run;
   return Block(m, "run")
-      .put("status", to_string(r.status))
+      .put("status", r.status_name())
       .metric("diverged")
       .put("reason", r.reason)
       .put("diverged_at", number(r.diverged_at))
@@ -221,6 +221,11 @@ json thresholds_block(const std::vector<ThresholdResult>& results) {
 }  // namespace
 
 json to_json(const Metrics& m, const std::vector<ThresholdResult>& results) {
+  return to_json(m, results, nullptr);
+}
+
+json to_json(const Metrics& m, const std::vector<ThresholdResult>& results,
+             const BaselineOutcome* baseline) {
   json j;
   j["schema_version"] = kMetricsSchemaVersion;
   j["context"] = context_block(m);
@@ -237,7 +242,8 @@ json to_json(const Metrics& m, const std::vector<ThresholdResult>& results) {
     unavailable[path] = why;
   j["unavailable"] = unavailable;
   j["thresholds"] = thresholds_block(results);
-  j["passed"] = overall_passed(m, results);
+  if (baseline) j["baseline"] = baseline_json(*baseline);
+  j["passed"] = overall_passed(m, results) && (!baseline || baseline_passed(baseline->results));
   return j;
 }
 

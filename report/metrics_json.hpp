@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "report/baseline.hpp"
 #include "report/metrics.hpp"
 #include "report/thresholds.hpp"
 
@@ -16,5 +17,10 @@ inline constexpr int kMetricsSchemaVersion = 1;
 
 /// The metrics.json document (dump it with .dump(2); doubles print shortest round-trip).
 nlohmann::ordered_json to_json(const Metrics& m, const std::vector<ThresholdResult>& results);
+
+/// The metrics.json document with a "baseline" block (after "thresholds") when `baseline` is
+/// given; "passed" then also needs every baseline comparison to pass.
+nlohmann::ordered_json to_json(const Metrics& m, const std::vector<ThresholdResult>& results,
+                               const BaselineOutcome* baseline);
 
 }  // namespace skelarm::report

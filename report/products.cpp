@@ -1,5 +1,7 @@
 #include "report/products.hpp"
 
+#include <algorithm>
+
 #include "engine/control/controllers.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/run_record.hpp"
@@ -7,6 +9,7 @@
 #include "report/html.hpp"
 #include "report/junit.hpp"
 #include "report/metrics_json.hpp"
+#include "report/summary_md.hpp"
 
 namespace skelarm::report {
 
@@ -28,6 +31,18 @@ std::vector<Eigen::Vector2d> reference_path(const RunFacts& f, const BuiltRun& b
     }
   }
   return path;
+}
+
+/// The plots in `images_dir`/plots as links relative to the run folder, sorted.
+std::vector<std::string> plot_links(const std::filesystem::path& images_dir) {
+  std::vector<std::string> links;
+  std::error_code ec;
+  if (images_dir.empty() || !std::filesystem::is_directory(images_dir / "plots", ec)) return links;
+  for (const auto& e : std::filesystem::directory_iterator(images_dir / "plots", ec))
+    if (e.is_regular_file(ec) && e.path().extension() == ".png")
+      links.push_back("plots/" + e.path().filename().string());
+  std::sort(links.begin(), links.end());
+  return links;
 }
 
 }  // namespace
@@ -94,21 +109,33 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
   const Metrics metrics = compute_metrics(metrics_input(facts, log, request.context));
   const std::vector<ThresholdResult> results =
       check_thresholds(metrics, merge_thresholds(facts.thresholds, request.overrides));
-  ReportOutcome outcome{.metrics = to_json(metrics, results),
-                        .passed = overall_passed(metrics, results)};
+  std::optional<BaselineOutcome> baseline;
+  if (request.baseline) {
+    baseline = BaselineOutcome{.file = read_baseline(*request.baseline)};
+    baseline->results = compare_with_baseline(metrics, baseline->file.doc, request.margins);
+  }
+  ReportOutcome outcome{.metrics = to_json(metrics, results, baseline ? &*baseline : nullptr)};
+  outcome.passed = outcome.metrics["passed"].get<bool>();
   for (const ThresholdResult& r : results)
     if (!r.passed) outcome.failures.push_back(r.message);
+  outcome.junit =
+      junit_suite(request.context.scenario, results, divergence(metrics), request.junit_time);
+  if (baseline) {
+    for (const BaselineResult& r : baseline->results)
+      if (!r.passed) outcome.failures.push_back("baseline: " + r.message);
+    for (JunitCase& c : baseline_cases(*baseline, request.junit_time))
+      outcome.junit.cases.push_back(std::move(c));
+  }
+  outcome.summary_md = run_summary_md(outcome.metrics, plot_links(request.images_dir));
 
   io::write_file_atomically(dir / "metrics.json", outcome.metrics.dump(2) + "\n", "metrics.json");
-  io::write_file_atomically(
-      dir / "junit.xml",
-      junit_xml(request.context.scenario, results, divergence(metrics), request.junit_time),
-      "junit.xml");
+  io::write_file_atomically(dir / "junit.xml", junit_document({outcome.junit}), "junit.xml");
   const ReportPage page{.metrics = outcome.metrics,
                         .scenario_toml = request.context.scenario_toml,
                         .run_dir = request.images_dir,
                         .frame_times = request.frame_times};
   io::write_file_atomically(dir / "report.html", report_html(page), "report.html");
+  io::write_file_atomically(dir / "summary.md", outcome.summary_md, "summary.md");
   return outcome;
 }
 

@@ -13,6 +13,8 @@
 
 #include "engine/io/scenario.hpp"
 #include "engine/sim/state_log.hpp"
+#include "report/baseline.hpp"
+#include "report/junit.hpp"
 #include "report/metrics.hpp"
 #include "report/thresholds.hpp"
 
@@ -57,17 +59,23 @@ struct ReportRequest {
   std::filesystem::path images_dir{};  ///< where report.html finds path.png, plots/, frames/
   std::vector<double> frame_times{};   ///< s, of the frames rendered (see ReportPage)
   double junit_time{0.0};              ///< s, junit.xml's suite time (the simulation's)
+  /// The baseline metrics.json to gate against (baseline.hpp); nullopt: no baseline check.
+  std::optional<std::filesystem::path> baseline{};
+  RegressionMargins margins{};  ///< the allowed regression per metric (with a baseline)
 };
 
 /// What write_report found.
 struct ReportOutcome {
   nlohmann::ordered_json metrics{};     ///< the metrics.json document
   bool passed{true};                    ///< every threshold passed and the run did not diverge
-  std::vector<std::string> failures{};  ///< the message of each failed threshold
+  std::vector<std::string> failures{};  ///< the message of each failed threshold or comparison
+  JunitSuite junit{};                   ///< junit.xml's one suite (a batch combines them)
+  std::string summary_md{};             ///< summary.md as written
 };
 
-/// Compute the metrics of `log`, check the thresholds (the facts' with the overrides) and write
-/// metrics.json, junit.xml and report.html into `dir` (each atomically). Throws
+/// Compute the metrics of `log`, check the thresholds (the facts' with the overrides) and the
+/// baseline, and write metrics.json, junit.xml, report.html and summary.md into `dir` (each
+/// atomically). summary.md links the plots found in `request.images_dir`/plots. Throws
 /// std::invalid_argument for a bad threshold or input, std::runtime_error when a file cannot be
 /// written.
 ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const ReportRequest& request,

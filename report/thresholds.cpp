@@ -162,7 +162,7 @@ std::vector<ThresholdResult> check_thresholds(const Metrics& m,
 }
 
 bool overall_passed(const Metrics& m, const std::vector<ThresholdResult>& results) {
-  if (m.run.diverged()) return false;
+  if (m.run.failed()) return false;
   for (const ThresholdResult& r : results)
     if (!r.passed) return false;
   return true;

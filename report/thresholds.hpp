@@ -68,7 +68,8 @@ struct ThresholdResult {
 std::vector<ThresholdResult> check_thresholds(const Metrics& m,
                                               const std::vector<Threshold>& thresholds);
 
-/// The run's overall verdict: every threshold passed and the run did not diverge.
+/// The run's overall verdict: every threshold passed and the run neither diverged nor ended
+/// pinned (metrics.hpp, the pinned rule).
 bool overall_passed(const Metrics& m, const std::vector<ThresholdResult>& results);
 
 }  // namespace skelarm::report

@@ -7,6 +7,7 @@
 #include "cli_values.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "render/render_run.hpp"
+#include "report/baseline.hpp"
 #include "report/products.hpp"
 #include "report/thresholds.hpp"
 
@@ -110,7 +111,37 @@ report::ReportContext report_context(const LoadedScenario& loaded, const Product
   return c;
 }
 
+/// The baseline of a run: --baseline, else [report.baseline]; margins from the scenario, then
+/// each --max-regression in order. Throws UsageError for a malformed --max-regression.
+void add_baseline(const LoadedScenario& loaded, const ProductOptions& options,
+                  report::ReportRequest& request) {
+  const std::optional<BaselineSpec>& spec = loaded.scenario.report.baseline;
+  if (options.baseline)
+    request.baseline = *options.baseline;
+  else if (spec && !loaded.log_only)
+    request.baseline = fs::path(spec->file);
+  if (spec && !loaded.log_only) request.margins = report::margins_from_spec(*spec);
+  for (const std::string& text : options.max_regression) {
+    try {
+      report::apply_max_regression(request.margins, text);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--") + e.what());
+    }
+  }
+  if (!request.baseline && !options.max_regression.empty())
+    throw UsageError(
+        "--max-regression needs a baseline: give --baseline OLD/metrics.json or "
+        "[report.baseline] in the scenario");
+}
+
 }  // namespace
+
+void check_baseline(const LoadedScenario& loaded, const ProductOptions& products) {
+  if (!products.report) return;
+  report::ReportRequest request;
+  add_baseline(loaded, products, request);
+  if (request.baseline) (void)report::read_baseline(*request.baseline);
+}
 
 void check_thresholds_syntax(const std::vector<std::string>& thresholds) {
   (void)parse_cli_thresholds(thresholds);
@@ -137,10 +168,13 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
         .junit_time = wall.count("simulate") ? wall.at("simulate") : 0.0};
     if (options.render && settings.frames)
       request.frame_times = render::frame_times(log.time(), settings.fps);
+    add_baseline(loaded, options, request);
     const report::ReportOutcome r = report::write_report(log, facts, request, dir);
     outcome.metrics = r.metrics;
     outcome.passed = r.passed;
     outcome.failures = r.failures;
+    outcome.junit = r.junit;
+    outcome.summary_md = r.summary_md;
     wall["report"] = seconds_since(start);
   }
   outcome.wall = wall;

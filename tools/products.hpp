@@ -26,7 +26,14 @@ struct ProductOutcome {
   std::string render_split;  ///< "scene … s, draw … s, read-back … s, encode … CPU-s"
   std::map<std::string, double> wall;  ///< seconds per stage (render, report)
   nlohmann::ordered_json metrics;      ///< the metrics.json document (null without a report)
+  report::JunitSuite junit;            ///< junit.xml's suite (empty without a report)
+  std::string summary_md;              ///< summary.md as written (empty without a report)
 };
+
+/// Throws io::InputError (exit 2) when the baseline the run would gate against (--baseline, else
+/// the scenario's [report.baseline]) cannot be read or is no metrics.json, or a --max-regression
+/// is given without any baseline (UsageError). Called before any work.
+void check_baseline(const LoadedScenario& loaded, const ProductOptions& products);
 
 /// Write the products of `log` into `dir`. `wall` holds the stage times so far (load,
 /// simulate); `log_file` names the log in the report. Throws render::GlUnavailable,

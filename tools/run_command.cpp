@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -27,6 +29,7 @@
 #include "products.hpp"
 #include "render/scene/frame_sequence.hpp"
 #include "report/metric_catalogue.hpp"
+#include "report/summary_md.hpp"
 
 namespace skelarm::cli {
 namespace fs = std::filesystem;
@@ -229,9 +232,70 @@ std::string failed_thresholds_text(const ProductOutcome& p) {
   return text;
 }
 
+// " (PINNED: reason)" when the report found the run pinned at its stops; empty otherwise.
+std::string pinned_text(const ProductOutcome& p) {
+  if (!p.metrics.is_object() || p.metrics["run"]["status"] != "pinned") return {};
+  return " (PINNED: " + p.metrics["run"]["reason"].get<std::string>() + ")";
+}
+
+// The report's junit suite, for a batch's combined junit.xml.
+void keep_report(const ProductOutcome& p, RunOutcome& outcome) {
+  outcome.has_junit = !p.summary_md.empty();
+  outcome.junit = p.junit;
+}
+
 }  // namespace
 
+void append_step_summary(const std::string& text) {
+  const char* file = std::getenv("GITHUB_STEP_SUMMARY");
+  if (file == nullptr || *file == '\0' || text.empty()) return;
+  std::ofstream out(file, std::ios::binary | std::ios::app);
+  out << text << '\n';
+  if (!out)
+    std::cerr << "skelarm: warning: cannot append the summary to $GITHUB_STEP_SUMMARY (" << file
+              << ")\n";
+}
+
+nlohmann::ordered_json run_json(const RunOutcome& r) {
+  using json = nlohmann::ordered_json;
+  const bool report = r.metrics.is_object();
+  std::string verdict = r.exit_code == 0 ? "passed" : "failed";
+  if (r.status == RunStatus::diverged) verdict = "diverged";
+  if (report) verdict = report::run_verdict(r.metrics);
+  const auto file = [&](const char* name) {
+    return report ? json((r.run_dir / name).string()) : json(nullptr);
+  };
+  json metrics = json::object(), failures = json::array();
+  if (report) {
+    for (std::string_view path : report::key_metric_paths()) {
+      std::string pointer = "/" + std::string(path);
+      std::replace(pointer.begin(), pointer.end(), '.', '/');
+      const json::json_pointer at(pointer);
+      metrics[std::string(path)] = r.metrics.contains(at) ? r.metrics.at(at) : json(nullptr);
+    }
+    for (const report::Failure& f : report::run_failures(r.metrics))
+      failures.push_back(
+          {{"check", f.check}, {"value", f.value}, {"bound", f.bound}, {"message", f.message}});
+  }
+  return {{"verdict", verdict},
+          {"run_dir", r.run_dir.string()},
+          {"files",
+           {{"metrics", file("metrics.json")},
+            {"report", file("report.html")},
+            {"junit", file("junit.xml")},
+            {"summary", file("summary.md")},
+            {"log", r.log_file.empty() ? json(nullptr) : json(r.log_file.string())}}},
+          {"metrics", metrics},
+          {"failures", failures}};
+}
+
+void print_json_line(const nlohmann::ordered_json& j) {
+  std::cout << j.dump() << '\n';
+  std::cout.flush();
+}
+
 RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options) {
+  check_baseline(loaded, options.products);  // a bad baseline: exit 2, nothing made
   // The output is checked (and its staging folder made) before any work.
   io::StagedFolder staging(options.out, io::FolderKind::run);
   const auto start = std::chrono::steady_clock::now();
@@ -285,6 +349,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
     os << " (DIVERGED: " << reason << ")";
     outcome.exit_code = 1;
   }
+  os << pinned_text(p);
   if (!p.passed) {
     os << failed_thresholds_text(p);  // a diverged run fails without a failed threshold
     outcome.exit_code = 1;
@@ -292,6 +357,10 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   outcome.summary = os.str();
   outcome.metrics = p.metrics;
   outcome.passed = p.passed;
+  outcome.run_dir = options.out;
+  outcome.log_file = options.out / "run.sklog.npz";
+  keep_report(p, outcome);
+  if (options.step_summary) append_step_summary(p.summary_md);
   return outcome;
 }
 
@@ -316,6 +385,7 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
   const StateLog log = io::read_state_log(log_file);
   const LoadedScenario loaded = scenario_from_log(log, log_file, true);
   const std::optional<io::RunRecord> run = io::read_run_record(log.extra, log_file.string());
+  check_baseline(loaded, products);
   if (loaded.log_only && !products.quiet)
     std::cerr << "skelarm: " << log_file.string()
               << ": no embedded scenario: drawing and measuring the logged arm and channels only "
@@ -346,11 +416,18 @@ RunOutcome products_for_log(const fs::path& log_file, const fs::path& out,
     outcome.status = RunStatus::diverged;
     if (products.report) outcome.exit_code = 1;
   }
+  if (products.report) os << pinned_text(p);
   if (products.report && !p.passed) {
     os << failed_thresholds_text(p);
     outcome.exit_code = 1;
   }
   outcome.summary = os.str();
+  outcome.metrics = p.metrics;
+  outcome.passed = !products.report || p.passed;
+  outcome.run_dir = out;
+  outcome.log_file = log_file;
+  keep_report(p, outcome);
+  append_step_summary(p.summary_md);
   return outcome;
 }
 

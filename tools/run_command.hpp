@@ -14,6 +14,7 @@
 #include "engine/sim/simulate.hpp"
 #include "engine/sim/state_log.hpp"
 #include "render/canvas.hpp"
+#include "report/junit.hpp"
 
 namespace skelarm::cli {
 
@@ -74,6 +75,9 @@ struct ProductOptions {
   render::Backend backend{render::Backend::automatic};
   std::optional<std::filesystem::path> video;
   std::vector<std::string> thresholds;  ///< "metric<=value" from the command line
+  /// --baseline: replaces [report.baseline].file (an absolute path)
+  std::optional<std::filesystem::path> baseline;
+  std::vector<std::string> max_regression;  ///< --max-regression SPECs, applied in order
   int encoder_threads{0};  ///< PNG encoder threads; 0 = one per core (a batch sets its share)
   bool quiet{false};
   std::string progress_label;
@@ -88,6 +92,8 @@ struct RunOptions {
   ProductOptions products;     ///< pictures and report
   double load_seconds{0.0};    ///< time spent loading the scenario (s), for the report
   std::string progress_label;  ///< prefix of the progress line
+  /// Append summary.md to $GITHUB_STEP_SUMMARY when set (a batch appends its own instead).
+  bool step_summary{true};
 };
 
 /// What a finished run reports.
@@ -97,7 +103,23 @@ struct RunOutcome {
   int exit_code{0};                ///< 0 ok, 1 diverged or a threshold failed
   bool passed{true};               ///< every threshold passed (and not diverged)
   nlohmann::ordered_json metrics;  ///< the metrics.json document (null without a report)
+  std::filesystem::path run_dir;   ///< the folder written
+  std::filesystem::path log_file;  ///< the run's log (run_dir/run.sklog.npz, or the one reported)
+  bool has_junit{false};           ///< a report was written: `junit` holds its suite
+  report::JunitSuite junit;        ///< junit.xml's suite (a batch combines them)
 };
+
+/// Append `text` to the file named by $GITHUB_STEP_SUMMARY when that variable is set and not
+/// empty (never truncating it); a file that cannot be opened is a warning on stderr.
+void append_step_summary(const std::string& text);
+
+/// The --json line of a run: {verdict ("passed" | "failed" | "diverged" | "pinned"), run_dir,
+/// files{metrics, report, junit, summary, log} (null for a file not written), metrics{key
+/// metrics}, failures[{check, value, bound, message}]}.
+nlohmann::ordered_json run_json(const RunOutcome& r);
+
+/// `j` as one line on stdout (compact), flushed.
+void print_json_line(const nlohmann::ordered_json& j);
 
 /// Simulate and write run.sklog.npz and scenario.toml into `options.out`, through a temporary
 /// folder beside it that is renamed into place (a failed or interrupted run leaves nothing).

@@ -31,6 +31,8 @@
 #include "products.hpp"
 #include "render/render_run.hpp"
 #include "report/batch.hpp"
+#include "report/junit.hpp"
+#include "report/summary_md.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 
@@ -46,6 +48,9 @@ struct ProductArgs {
   io::WorkLimits limits{};
   std::string size, backend{"auto"}, video;
   std::vector<std::string> thresholds;
+  std::string baseline;                     ///< --baseline OLD/metrics.json
+  std::vector<std::string> max_regression;  ///< --max-regression SPEC (repeatable)
+  bool json{false};                         ///< --json: one JSON line on stdout
 };
 
 struct RunArgs {
@@ -99,6 +104,8 @@ ProductOptions products_of(const ProductArgs& a) {
   }
   p.thresholds = a.thresholds;
   check_thresholds_syntax(p.thresholds);
+  if (!a.baseline.empty()) p.baseline = fs::absolute(a.baseline);
+  p.max_regression = a.max_regression;
   return p;
 }
 
@@ -168,6 +175,13 @@ int finish(const RunOutcome& r, bool quiet) {
   return r.exit_code;
 }
 
+/// finish, and with --json the outcome as one JSON line on stdout.
+int finish(const RunOutcome& r, bool quiet, const ProductArgs& a) {
+  const int code = finish(r, quiet);
+  if (a.json) print_json_line(run_json(r));
+  return code;
+}
+
 int run_command(const RunArgs& a) {
   const std::optional<fs::path> file =
       a.scenario.empty() ? std::nullopt : std::optional<fs::path>(a.scenario);
@@ -181,7 +195,7 @@ int run_command(const RunArgs& a) {
   o.quiet = a.quiet;
   o.products = products;
   o.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return finish(run_and_write(loaded, o), a.quiet);
+  return finish(run_and_write(loaded, o), a.quiet, a.products);
 }
 
 StateLog read_log(const std::string& path) {
@@ -199,7 +213,7 @@ int rerun_command(const LogArgs& a) {
               : fs::path(a.out);
   o.quiet = a.quiet;
   o.products = products;
-  return finish(run_and_write(loaded, o), a.quiet);
+  return finish(run_and_write(loaded, o), a.quiet, a.products);
 }
 
 int export_config_command(const LogArgs& a) {
@@ -301,7 +315,7 @@ int report_command(const LogArgs& a) {
   p.quiet = a.quiet;
   install_work_limits(a.products, p, Work::read_log);
   const fs::path out = a.out.empty() ? default_products_dir(a.log) : fs::path(a.out);
-  return finish(products_for_log(a.log, out, p), a.quiet);
+  return finish(products_for_log(a.log, out, p), a.quiet, a.products);
 }
 
 // One job of a batch: a scenario file with an optional controller override.
@@ -382,6 +396,17 @@ std::vector<std::size_t> batch_order(const std::vector<LoadedScenario>& loaded,
   return longest_first(costs);
 }
 
+/// A batch's --baseline: a metrics.json for every run, or an earlier batch's folder, whose
+/// FOLDER/metrics.json is run FOLDER's baseline (a run it lacks has no baseline).
+std::optional<fs::path> job_baseline(const std::optional<fs::path>& baseline,
+                                     const std::string& folder) {
+  std::error_code ec;
+  if (!baseline || !fs::is_directory(*baseline, ec)) return baseline;
+  const fs::path file = *baseline / folder / "metrics.json";
+  if (fs::exists(file, ec)) return file;
+  return std::nullopt;
+}
+
 /// The jobs, started in `order` by a pool of `workers` threads; results by job index.
 BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
                        const std::vector<LoadedScenario>& loaded, const ProductOptions& products,
@@ -398,6 +423,9 @@ BatchResults run_batch(const BatchArgs& a, const std::vector<BatchJob>& jobs,
       o.out = fs::path(a.out) / jobs[i].folder;
       o.quiet = true;
       o.products = products;
+      o.step_summary = false;  // the batch appends its own summary
+      o.products.baseline = job_baseline(products.baseline, jobs[i].folder);
+      if (products.baseline && !o.products.baseline) o.products.max_regression.clear();
       try {
         const RunOutcome r = run_and_write(loaded[i], o);
         res.codes[i] = r.exit_code;
@@ -450,6 +478,60 @@ void write_batch_index(const BatchArgs& a, const std::vector<BatchJob>& jobs,
               << (fs::path(a.out) / "index.html").string() << '\n';
 }
 
+/// The JUnit classname of a batch run: the scenario, with ".controller-file" when the batch
+/// was given controller files.
+std::string batch_classname(const BatchJob& job, const LoadedScenario& loaded) {
+  if (!job.controller) return loaded.scenario.name;
+  return loaded.scenario.name + "." + job.controller->stem().string();
+}
+
+/// The batch's combined junit.xml (one suite per run that wrote a report) and summary.md (one
+/// row per run, appended to $GITHUB_STEP_SUMMARY); returns the --json line of the batch.
+nlohmann::ordered_json write_batch_ci_files(const BatchArgs& a, const std::vector<BatchJob>& jobs,
+                                            const std::vector<LoadedScenario>& loaded,
+                                            const BatchResults& res) {
+  std::vector<report::JunitSuite> suites;
+  std::vector<report::SummaryRow> rows;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  bool passed = true;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const RunOutcome& r = res.outcomes[i];
+    passed = passed && res.errors[i].empty() && res.codes[i] == 0;
+    rows.push_back({.name = jobs[i].folder, .metrics = r.metrics, .error = res.errors[i]});
+    if (!res.errors[i].empty()) continue;
+    runs.push_back(run_json(r));
+    if (!r.has_junit) continue;
+    report::JunitSuite suite = r.junit;
+    suite.name = jobs[i].folder;
+    suite.classname = batch_classname(jobs[i], loaded[i]);
+    suites.push_back(std::move(suite));
+  }
+  const std::string summary = report::batch_summary_md(rows);
+  const fs::path out(a.out);
+  try {
+    io::write_file_atomically(out / "junit.xml", report::junit_document(suites), "junit.xml");
+    io::write_file_atomically(out / "summary.md", summary, "summary.md");
+  } catch (const std::exception& e) {
+    throw OutputError(std::string("batch: cannot write junit.xml or summary.md: ") + e.what());
+  }
+  append_step_summary(summary);
+  nlohmann::ordered_json failures = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (!res.errors[i].empty() || res.codes[i] != 0)
+      failures.push_back(
+          {{"run", jobs[i].folder},
+           {"message", res.errors[i].empty() ? res.outcomes[i].summary : res.errors[i]}});
+  return {{"verdict", passed ? "passed" : "failed"},
+          {"run_dir", out.string()},
+          {"files",
+           {{"junit", (out / "junit.xml").string()},
+            {"summary", (out / "summary.md").string()},
+            {"index", (out / "index.html").string()},
+            {"summary_json", (out / "summary.json").string()}}},
+          {"runs", runs},
+          {"failures", failures}};
+}
+
 int batch_command(const BatchArgs& a) {
   ProductOptions products = products_of(a.products);
   install_work_limits(a.products, products, Work::simulate);
@@ -463,6 +545,12 @@ int batch_command(const BatchArgs& a) {
       job_threads(std::max(1u, std::thread::hardware_concurrency()), workers);
   products.encoder_threads = threads.encoder;
   if (products.render) render::limit_gl_threads(threads.raster);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {  // a bad baseline stops the batch first
+    ProductOptions p = products;
+    p.baseline = job_baseline(products.baseline, jobs[i].folder);
+    if (products.baseline && !p.baseline) p.max_regression.clear();
+    check_baseline(loaded[i], p);
+  }
   io::claim_folder(a.out, io::FolderKind::batch);
   const BatchResults res =
       run_batch(a, jobs, loaded, products, batch_order(loaded, products), workers);
@@ -473,7 +561,11 @@ int batch_command(const BatchArgs& a) {
       std::cerr << "skelarm: " << jobs[i].folder << ": " << res.errors[i] << '\n';
     code = std::max(code, res.codes[i]);
   }
-  if (products.report) write_batch_index(a, jobs, loaded, res);
+  if (products.report) {
+    write_batch_index(a, jobs, loaded, res);
+    const nlohmann::ordered_json line = write_batch_ci_files(a, jobs, loaded, res);
+    if (a.products.json) print_json_line(line);
+  }
   return code;
 }
 
@@ -507,6 +599,19 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
                     "gate on a metric, e.g. endpoint.final_error<=0.002 or endpoint.reached==true "
                     "(repeatable; adds to [report.thresholds])")
         ->type_name("METRIC<=VALUE");
+  if (report) {
+    sub->add_option("--baseline", a.baseline,
+                    "gate on regressions against an earlier run's metrics.json (replaces "
+                    "[report.baseline].file; default margin 10%)")
+        ->type_name("OLD/metrics.json");
+    sub->add_option("--max-regression", a.max_regression,
+                    "allowed regression against the baseline: 10% (all metrics) or "
+                    "METRIC<=+5% (one metric); repeatable")
+        ->type_name("SPEC");
+    sub->add_flag("--json", a.json,
+                  "print one JSON line on stdout (verdict, paths, key metrics, failures); "
+                  "human text stays on stderr");
+  }
 }
 
 /// --max-steps, for the subcommands that simulate.

@@ -8,6 +8,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -177,8 +179,26 @@ struct ThresholdSpec {
   }
 };
 
+/// "10%" → 10: a regression margin as the file writes it (a finite number >= 0 followed by
+/// '%', spaces allowed around it); nullopt for any other text.
+std::optional<double> parse_percent(std::string_view text);
+
+/// [report.baseline]: gate on regressions against an earlier run's metrics.json.
+struct BaselineSpec {
+  std::string file;  ///< the baseline metrics.json; absolute once loaded from a scenario file
+  std::optional<double> max_regression;  ///< percent for every metric; nullopt: the default
+  std::vector<std::pair<std::string, double>> per_metric;  ///< (metric path, percent)
+  io::SourceLocation where;  ///< the file key's place; empty when built in code
+  std::vector<io::SourceLocation> per_metric_where;  ///< each per_metric key's place
+  /// Compares the settings, not where they were read.
+  bool operator==(const BaselineSpec& o) const {
+    return file == o.file && max_regression == o.max_regression && per_metric == o.per_metric;
+  }
+};
+
 struct ReportSpec {
   std::vector<ThresholdSpec> thresholds;
+  std::optional<BaselineSpec> baseline;  ///< [report.baseline]; nullopt when absent
   bool operator==(const ReportSpec&) const = default;
 };
 

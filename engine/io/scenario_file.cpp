@@ -3,6 +3,7 @@
 #include "engine/base/text.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -132,6 +133,48 @@ void read_thresholds(TableReader& t, const std::string& prefix, std::vector<Thre
   }
 }
 
+/// A margin of [report.baseline]: a string such as "10%".
+double read_percent(const ValueReader& v) {
+  const std::string expected = "a percentage such as \"10%\" (a number >= 0 followed by %)";
+  if (v.kind() != ValueKind::string) v.fail_expected(expected);
+  const std::optional<double> p = parse_percent(v.string());
+  if (!p) v.fail_expected(expected);
+  return *p;
+}
+
+/// per_metric margins below `prefix` (dotted keys make nested tables, as in read_thresholds).
+void read_per_metric(TableReader& t, const std::string& prefix, BaselineSpec& b) {
+  for (const std::string& key : t.keys()) {
+    const ValueReader v = *t.optional_value(key);
+    const std::string name = prefix.empty() ? key : prefix + "." + key;
+    if (v.kind() == ValueKind::table) {
+      TableReader group = v.table();
+      read_per_metric(group, name, b);
+      group.finish();
+      continue;
+    }
+    b.per_metric.emplace_back(name, read_percent(v));
+    b.per_metric_where.push_back(v.location());
+  }
+}
+
+BaselineSpec read_baseline(TableReader& t) {
+  BaselineSpec b;
+  const ValueReader file = t.value("file", "a string: the baseline metrics.json");
+  if (file.kind() != ValueKind::string || file.string().empty())
+    file.fail_expected("a non-empty string: the baseline metrics.json (relative to the scenario)");
+  b.file = file.string();
+  b.where = file.location();
+  if (std::optional<ValueReader> v = t.optional_value("max_regression"))
+    b.max_regression = read_percent(*v);
+  if (std::optional<TableReader> pm = t.optional_table("per_metric")) {
+    read_per_metric(*pm, "", b);
+    pm->finish();
+  }
+  t.finish();
+  return b;
+}
+
 ReportSpec read_report(TableReader* t) {
   ReportSpec r;
   if (t == nullptr) return r;
@@ -139,8 +182,18 @@ ReportSpec read_report(TableReader* t) {
     read_thresholds(*th, "", r.thresholds);
     th->finish();
   }
+  if (std::optional<TableReader> b = t->optional_table("baseline")) r.baseline = read_baseline(*b);
   t->finish();
   return r;
+}
+
+/// A relative [report.baseline] file is relative to the scenario's folder: stored absolute.
+void store_absolute_baseline_file(ReportSpec& report, const fs::path& base_dir) {
+  if (!report.baseline || base_dir.empty() || fs::path(report.baseline->file).is_absolute()) return;
+  std::error_code ec;
+  fs::path p = fs::absolute(base_dir / report.baseline->file, ec);
+  if (ec) p = base_dir / report.baseline->file;
+  report.baseline->file = p.lexically_normal().string();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -277,6 +330,7 @@ Scenario read_scenario(TableReader& root, const std::string& source_name,
   s.disturbances = read_disturbances(root);
   s.render = with_optional_table(root, "render", &read_render);
   s.report = with_optional_table(root, "report", &read_report);
+  store_absolute_baseline_file(s.report, base_dir);
   root.finish();
   check_work_limits(root, s);
   return s;
@@ -335,6 +389,7 @@ void read_override(TableReader& root, Scenario& s, std::string_view section,
   } else if (section == "report") {
     TableReader t = root.table(section);
     s.report = read_report(&t);
+    store_absolute_baseline_file(s.report, base_dir);
   }
   root.finish();
   check_work_limits(root, s);
@@ -425,3 +480,25 @@ Scenario apply_overrides(Scenario base, const ScenarioOverrides& o) {
 }
 
 }  // namespace skelarm::io
+
+namespace skelarm {
+
+std::optional<double> parse_percent(std::string_view text) {
+  while (!text.empty() && text.front() == ' ')
+    text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ')
+    text.remove_suffix(1);
+  if (text.size() < 2 || text.back() != '%') return std::nullopt;
+  text.remove_suffix(1);
+  while (!text.empty() && text.back() == ' ')
+    text.remove_suffix(1);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) ||
+      v < 0)
+    return std::nullopt;
+  return v;
+}
+
+}  // namespace skelarm

@@ -273,6 +273,20 @@ void write_controller(Writer& w, const ControllerSpec& c) {
   w.key("inertia_scale", number(c.model_error.inertia_scale));
 }
 
+/// [report.baseline], written only when the scenario has one (margins as "N%").
+void write_baseline(Writer& w, const BaselineSpec& b) {
+  const auto percent = [](double p) { return string(number(p) + "%", "a margin"); };
+  w.section("[report.baseline]");
+  w.key("file", string(b.file, "the baseline file"));
+  if (b.max_regression) w.key("max_regression", percent(*b.max_regression));
+  if (b.per_metric.empty()) return;
+  std::string table = "{ ";
+  for (std::size_t i = 0; i < b.per_metric.size(); ++i)
+    table += (i ? ", " : "") + string(b.per_metric[i].first, "a metric") + " = " +
+             percent(b.per_metric[i].second);
+  w.key("per_metric", table + " }");
+}
+
 }  // namespace
 
 std::string save_scenario(const Scenario& s) {
@@ -308,6 +322,7 @@ std::string save_scenario(const Scenario& s) {
   for (const ThresholdSpec& th : s.report.thresholds)
     w.key(string(th.metric, "a report threshold's metric"),
           th.equals ? boolean(*th.equals) : number(th.max));
+  if (s.report.baseline) write_baseline(w, *s.report.baseline);
   return w.take();
 }
 

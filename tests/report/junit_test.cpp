@@ -27,7 +27,8 @@ for s in root:
     cases = []
     for c in s:
         f = c.find("failure")
-        cases.append({"tag": c.tag, "attrib": c.attrib,
+        props = {p.get("name"): p.get("value") for p in c.iter("property")}
+        cases.append({"tag": c.tag, "attrib": c.attrib, "properties": props,
                       "failure": None if f is None else {"attrib": f.attrib, "text": f.text}})
     out["suites"].append({"tag": s.tag, "attrib": s.attrib, "cases": cases})
 json.dump(out, open(sys.argv[2], "w"))
@@ -97,9 +98,16 @@ TEST_CASE("junit_xml: one test case per threshold plus 'run completes'", "[metri
   }
   CHECK(cases[0]["attrib"]["name"] == "run completes");
   CHECK(cases[0]["failure"].is_null());
-  CHECK(cases[1]["attrib"]["name"] == "endpoint.final_error <= 1e-04");
+  // The name is the metric alone (a tuned bound keeps the test's history); the bound is in the
+  // properties and the failure; every case carries the run's wall time.
+  CHECK(cases[1]["attrib"]["name"] == "endpoint.final_error");
+  CHECK(cases[1]["attrib"]["time"] == "1.5");
+  CHECK(cases[1]["properties"]["threshold"] == "endpoint.final_error <= 1e-04");
+  CHECK(cases[1]["properties"]["source"] == "scenario");
   CHECK(cases[1]["failure"].is_null());
-  CHECK(cases[2]["attrib"]["name"] == "joint_error.rms_norm <= 2e-04");
+  CHECK(cases[2]["attrib"]["name"] == "joint_error.rms_norm");
+  CHECK(cases[2]["attrib"]["time"] == "1.5");
+  CHECK(cases[2]["properties"]["threshold"] == "joint_error.rms_norm <= 2e-04");
   CHECK(cases[2]["failure"]["attrib"]["message"] ==
         "joint_error.rms_norm = 0.0003 exceeds the bound 0.0002");
   CHECK(cases[2]["failure"]["attrib"]["type"] == "threshold");
@@ -150,4 +158,33 @@ TEST_CASE("junit_xml escapes every string", "[metrics]") {
   const auto bad_tree = parse_with_python(bad, "bytes");
   REQUIRE(bad_tree);
   CHECK((*bad_tree)["suites"][0]["attrib"]["name"] == "s\uFFFD\uFFFD");
+}
+
+TEST_CASE("junit_document: one suite per run, each with its own classname, counts summed",
+          "[metrics][junit]") {
+  const std::vector<report::ThresholdResult> failing = {result(
+      "endpoint.final_error", 1e-4, false, "endpoint.final_error = 0.01 exceeds the bound 0.0001")};
+  report::JunitSuite a = report::junit_suite("reach", failing, std::nullopt, 0.25);
+  a.name = "reach-pd";
+  a.classname = "reach.pd";
+  report::JunitSuite b =
+      report::junit_suite("pin", {}, report::Divergence{2.0, "joint 2 is pinned", "pinned"}, 0.5);
+  b.classname = "pin.ct";
+  const std::string xml = report::junit_document({a, b});
+  const auto tree = parse_with_python(xml, "combined");
+  if (!tree) return;
+  const nlohmann::json& t = *tree;
+  CHECK(t["attrib"]["tests"] == "3");
+  CHECK(t["attrib"]["failures"] == "2");
+  CHECK(t["attrib"]["time"] == "0.75");
+  REQUIRE(t["suites"].size() == 2);
+  CHECK(t["suites"][0]["attrib"]["name"] == "reach-pd");
+  for (const nlohmann::json& c : t["suites"][0]["cases"])
+    CHECK(c["attrib"]["classname"] == "reach.pd");
+  CHECK(t["suites"][0]["cases"][1]["attrib"]["name"] == "endpoint.final_error");
+  const nlohmann::json& pinned = t["suites"][1]["cases"][0];
+  CHECK(pinned["attrib"]["classname"] == "pin.ct");
+  CHECK(pinned["failure"]["attrib"]["type"] == "pinned");
+  CHECK(pinned["failure"]["attrib"]["message"] ==
+        "the run ended pinned at t = 2 s: joint 2 is pinned");
 }
