@@ -68,7 +68,7 @@ fs::path worse_baseline(const fs::path& good, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("--baseline: a regression beyond the margin fails with its own JUnit case and row",
+TEST_CASE("baseline gating: a regression beyond the margin fails with its own JUnit case and row",
           "[cli][baseline]") {
   const fs::path dir = test::fresh_dir("gate_baseline");
   const auto base = test::run_skelarm({"run", "--no-render", "--out", (dir / "a").string()});
@@ -134,7 +134,7 @@ TEST_CASE("a bad baseline or margin is exit 2 with the file named, nothing writt
   CHECK_FALSE(fs::exists(dir / "x"));
 }
 
-TEST_CASE("[report.baseline]: a file relative to the scenario, margins, located errors",
+TEST_CASE("report.baseline in a scenario: a file relative to the scenario, margins, located errors",
           "[cli][baseline]") {
   const fs::path dir = test::fresh_dir("gate_scenario");
   REQUIRE(test::run_skelarm({"run", "--no-render", "--out", (dir / "a").string()}).exit_code == 0);
@@ -272,7 +272,7 @@ if v.is_valid(json.load(open(sys.argv[3]))):
   CHECK(std::system(cmd.c_str()) == 0);
 }
 
-TEST_CASE("--json on report: one line, paths of the files written", "[cli][json]") {
+TEST_CASE("report --json: one line, paths of the files written", "[cli][json]") {
   const fs::path dir = test::fresh_dir("gate_json");
   REQUIRE(test::run_skelarm({"run", "--no-render", "--out", (dir / "a").string()}).exit_code == 0);
   const fs::path summary = dir / "gh.md";

@@ -361,7 +361,7 @@ TEST_CASE("located errors: sections, keys, types, ranges and lengths", "[io][sce
        "bad.toml:18:1: controller.kp_gain: unknown key; expected one of: type, kp, kd, "
        "model_error"},
       {kMinimal + "[report]\nthreshold = 1\n",
-       "bad.toml:19:1: report.threshold: unknown key; expected one of: thresholds"},
+       "bad.toml:19:1: report.threshold: unknown key; expected one of: thresholds, baseline"},
       {kMinimal + "[render]\n[render.colors]\n",
        "bad.toml:19:9: render.colors: unknown section; expected one of: size, fps, frames, "
        "show_com, trail, ghosts"},
