@@ -199,7 +199,8 @@ std::string metric_cells(const BatchRow& row, std::size_t r,
 }  // namespace
 
 const std::vector<std::string_view>& batch_product_names() {
-  static const std::vector<std::string_view> names = {"index.html", "summary.json"};
+  static const std::vector<std::string_view> names = {"index.html", "summary.json", "junit.xml",
+                                                      "summary.md"};
   return names;
 }
 

@@ -44,7 +44,8 @@ const std::vector<BatchColumn>& batch_columns();
 /// is not a comparison.
 std::vector<std::vector<std::size_t>> best_rows(const std::vector<BatchRow>& rows);
 
-/// The files a batch folder holds beside its runs' folders: index.html and summary.json.
+/// The files a batch folder holds beside its runs' folders: index.html, summary.json, junit.xml
+/// and summary.md.
 const std::vector<std::string_view>& batch_product_names();
 
 /// Whether a run folder called `name` would be taken for one of batch_product_names() (compared

@@ -425,7 +425,8 @@ TEST_CASE("hostile: a diverged run says diverged, not \"0 thresholds FAILED\"",
 TEST_CASE("hostile: a batch run named like a batch product is refused before running",
           "[cli][hostile][batch]") {
   const fs::path root = sandbox("batch_names");
-  for (const std::string& name : {"index.html.toml", "summary.json.toml", "INDEX.HTML.toml"}) {
+  for (const std::string& name : {"index.html.toml", "summary.json.toml", "INDEX.HTML.toml",
+                                  "junit.xml.toml", "Summary.md.toml"}) {
     INFO(name);
     fs::copy_file(root / "reach.toml", root / name, fs::copy_options::overwrite_existing);
     const auto before = snapshot(root);
