@@ -221,11 +221,13 @@ std::vector<fs::path> list_plots(const fs::path& run_dir) {
 // ---------------------------------------------------------------------------------------------
 // Page sections.
 
-// The verdict of a run as its badge says it: PASS, FAIL (a threshold failed) or DIVERGED (the
-// simulation stopped; its thresholds may all have passed on the part that ran).
+// The verdict of a run as its badge says it: PASS, FAIL (a threshold failed), DIVERGED (the
+// simulation stopped; its thresholds may all have passed on the part that ran) or PINNED (the
+// arm ended pressed against a stop far beyond the model's torque scale).
 const char* verdict(const Json& m) {
   if (bool_at(m, "passed", false)) return "PASS";
-  return bool_at(m, "run.diverged", false) ? "DIVERGED" : "FAIL";
+  if (bool_at(m, "run.diverged", false)) return "DIVERGED";
+  return string_at(m, "run.status") == "pinned" ? "PINNED" : "FAIL";
 }
 
 // One threshold-table row per baseline comparison: "baseline:METRIC", the baseline value and

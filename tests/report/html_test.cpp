@@ -299,6 +299,12 @@ TEST_CASE("the summary shows the verdict, thresholds and headline figures", "[ht
   // Diverged, whatever the thresholds say: the badge names it, as the batch index does.
   CHECK(bad.find("<span id=\"overall\" class=\"badge big fail\">DIVERGED</span>") !=
         std::string::npos);
+  Json pinned = m;  // ended pinned at a stop: the badge names that too
+  pinned["run"]["status"] = "pinned";
+  pinned["run"]["diverged"] = false;
+  CHECK(report_html(page_for(dir, pinned))
+            .find("<span id=\"overall\" class=\"badge big fail\">PINNED</span>") !=
+        std::string::npos);
   Json failed = m;  // the same failed threshold without the divergence: FAIL
   failed["run"]["status"] = "ok";
   failed["run"]["diverged"] = false;
