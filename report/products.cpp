@@ -1,6 +1,7 @@
 #include "report/products.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "engine/base/text.hpp"
 #include "engine/control/controllers.hpp"
@@ -119,6 +120,7 @@ MetricsInput metrics_input(const RunFacts& facts, const StateLog& log, ReportCon
 
 ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const ReportRequest& request,
                            const std::filesystem::path& dir) {
+  const auto start = std::chrono::steady_clock::now();
   const Metrics metrics = compute_metrics(metrics_input(facts, log, request.context));
   const std::vector<ThresholdResult> results =
       check_thresholds(metrics, merge_thresholds(facts.thresholds, request.overrides));
@@ -128,6 +130,10 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
     baseline->results = compare_with_baseline(metrics, baseline->file.doc, request.margins);
   }
   ReportOutcome outcome{.metrics = to_json(metrics, results, baseline ? &*baseline : nullptr)};
+  // The report's own stage, as far as it can be known inside metrics.json: computing the
+  // metrics, thresholds and baseline (writing the files comes after).
+  outcome.metrics["context"]["wall_time_s"]["metrics"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.passed = outcome.metrics["passed"].get<bool>();
   for (const ThresholdResult& r : results)
     if (!r.passed) outcome.failures.push_back(r.message);

@@ -306,6 +306,7 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  const auto log_start = std::chrono::steady_clock::now();
   try {
     io::write_state_log(log, staging.path() / "run.sklog.npz");
     io::save_scenario(portable_scenario(loaded), staging.path() / "scenario.toml");
@@ -317,9 +318,11 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   ProductOptions products = options.products;
   products.quiet = options.quiet;
   products.progress_label = options.progress_label;
-  const ProductOutcome p =
-      staged_products(loaded, log, staging.path(), products,
-                      {{"load", options.load_seconds}, {"simulate", wall}}, "run.sklog.npz");
+  const double log_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - log_start).count();
+  const ProductOutcome p = staged_products(
+      loaded, log, staging.path(), products,
+      {{"load", options.load_seconds}, {"simulate", wall}, {"log", log_wall}}, "run.sklog.npz");
   throw_if_interrupted();  // the last moment a signal keeps the previous folder
   staging.commit();
 

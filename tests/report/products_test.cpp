@@ -131,7 +131,12 @@ TEST_CASE("write_report: metrics.json, junit.xml and report.html of one computat
       report::compute_metrics(report::metrics_input(facts, r.run.log, request.context));
   const auto results = report::check_thresholds(
       m, report::merge_thresholds(report::thresholds_from_scenario(s.report), request.overrides));
-  CHECK(report::to_json(m, results) == out.metrics);
+  // The same document, but for the report's own wall time (stage "metrics"), added after.
+  json expected = report::to_json(m, results);
+  REQUIRE(out.metrics["context"]["wall_time_s"].contains("metrics"));
+  CHECK(out.metrics["context"]["wall_time_s"]["metrics"].get<double>() >= 0.0);
+  expected["context"]["wall_time_s"]["metrics"] = out.metrics["context"]["wall_time_s"]["metrics"];
+  CHECK(expected == out.metrics);
   CHECK_FALSE(out.passed);
   REQUIRE(out.failures.size() == 1);
   CHECK_THAT(out.failures[0], Catch::StartsWith("endpoint.final_error = "));

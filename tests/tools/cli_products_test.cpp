@@ -57,9 +57,10 @@ TEST_CASE("run writes the whole folder: log, scenario, frames, path, plots, metr
   CHECK(m["endpoint"]["reached"] == true);
   CHECK(m["context"]["scenario"] == "reach");
   CHECK_FALSE(m["context"]["renderer"].get<std::string>().empty());
-  for (const char* stage : {"load", "simulate", "render"}) {
+  for (const char* stage : {"load", "simulate", "log", "render", "metrics"}) {
     INFO(stage);
     CHECK(m["context"]["wall_time_s"].contains(stage));
+    CHECK(m["context"]["wall_time_s"][stage].get<double>() >= 0.0);
   }
   CHECK_THAT(test::read_text(out / "junit.xml"), Catch::Contains("<testsuite"));
   CHECK_THAT(test::read_text(out / "report.html"), Catch::Contains("data:image/png;base64,"));
