@@ -169,6 +169,7 @@ struct PngWriterPool::Impl {
   mutable std::mutex mutex;
   std::condition_variable has_work, has_room, idle;
   std::deque<std::pair<Image, std::filesystem::path>> queue;
+  std::vector<Image> spare;  ///< buffers of written images, for spare_image()
   int busy{0};
   bool stopping{false};
   std::exception_ptr first_error;
@@ -201,6 +202,7 @@ struct PngWriterPool::Impl {
         std::lock_guard lock(mutex);
         --busy;
         encode_seconds += dt;
+        if (spare.size() < queue_limit + workers.size()) spare.push_back(std::move(job.first));
         if (error) {
           if (!first_error) first_error = error;
         } else {
@@ -231,6 +233,14 @@ PngWriterPool::PngWriterPool(int threads, PngOptions options, int queue_limit)
       t.join();
     throw;
   }
+}
+
+Image PngWriterPool::spare_image() {
+  std::lock_guard lock(impl_->mutex);
+  if (impl_->spare.empty()) return {};
+  Image image = std::move(impl_->spare.back());
+  impl_->spare.pop_back();
+  return image;
 }
 
 PngWriterPool::~PngWriterPool() {

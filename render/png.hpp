@@ -38,6 +38,10 @@ class PngWriterPool {
 
   void submit(Image image, std::filesystem::path file);
   void wait();
+  /// The memory of an image whose file is written (its pixels are stale), or an empty image
+  /// when none is free: Canvas::draw into it reuses the buffer instead of allocating and
+  /// zero-filling a new one per frame. At most queue limit + threads buffers are kept.
+  Image spare_image();
   /// Sum of encode + write time over all workers (seconds) and files written so far.
   double encode_seconds() const;
   long files_written() const;

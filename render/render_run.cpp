@@ -372,7 +372,7 @@ class RunRenderer {
   void submit(const fs::path& rel) {
     result_.files.push_back(rel);
     pool_.submit(std::move(image_), out_ / rel);
-    image_ = Image();
+    image_ = pool_.spare_image();  // a written frame's buffer: no fresh zero-filled one per frame
   }
 
   const RenderOptions& options_;

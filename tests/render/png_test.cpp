@@ -126,3 +126,20 @@ TEST_CASE("PngWriterPool writes every file and rethrows the first error once",
   CHECK_NOTHROW(pool.wait());  // the error was collected
   CHECK(pool.files_written() == 9);
 }
+
+TEST_CASE("PngWriterPool hands back the buffers of written images", "[render_core][png]") {
+  TempDir dir;
+  PngWriterPool pool(2, {}, 2);  // keeps at most queue limit + threads = 4 spare buffers
+  CHECK(pool.spare_image().rgb.capacity() == 0);  // nothing written yet: an empty image
+  for (int k = 0; k < 6; ++k)
+    pool.submit(sample_image(32, 24), dir.path / ("f_" + std::to_string(k) + ".png"));
+  pool.wait();
+  int spares = 0;
+  for (Image spare = pool.spare_image(); spare.rgb.capacity() > 0; spare = pool.spare_image()) {
+    CHECK(spare.rgb.capacity() >= std::size_t{32} * 24 * 3);
+    ++spares;
+  }
+  CHECK(spares == 4);
+  for (int k = 0; k < 6; ++k)
+    CHECK(read_png(dir.path / ("f_" + std::to_string(k) + ".png")) == sample_image(32, 24));
+}
