@@ -26,11 +26,13 @@
 #include <set>
 #include <span>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
 #include "engine/io/input_file.hpp"
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/printable.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/toml_depth.hpp"
 #include "engine/io/work_limits.hpp"
@@ -96,6 +98,23 @@ std::string take_message(zip_error_t& err) {
   throw std::runtime_error("write_state_log: libzip failed to build the archive: " + what);
 }
 
+/// Why an archive member cannot be called `member` (libzip stores UTF-8 names without C0
+/// control characters or DEL, so neither side accepts one the other would refuse), or nullopt.
+std::optional<std::string> member_name_defect(std::string_view member) {
+  try {
+    (void)utf8_to_utf32(member);
+  } catch (const std::invalid_argument& err) {
+    return "is not UTF-8 (" + std::string(err.what()) + ")";
+  }
+  for (const char c : member)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char code[16];
+      std::snprintf(code, sizeof code, "U+%04X", static_cast<unsigned>(c));
+      return std::string("has a control character (") + code + ")";
+    }
+  return std::nullopt;
+}
+
 /// The check set_log_write_cancel_check installed (null: writes are never cancelled).
 std::atomic<bool (*)()> g_write_cancelled{nullptr};
 
@@ -127,6 +146,10 @@ zip_source_t* member_source(zip_t* archive, const MemberSource& m) {
 }
 
 std::vector<std::uint8_t> zip_members(std::span<const MemberSource> members) {
+  for (const MemberSource& m : members)
+    if (const auto defect = member_name_defect(m.name))
+      throw std::invalid_argument("write_npz: the member name " + printable(m.name) + " " +
+                                  *defect);
   zip_error_t err;
   zip_error_init(&err);
   std::unique_ptr<zip_source_t, ZipSourceFree> buffer(
@@ -221,11 +244,8 @@ std::vector<ZipEntry> list_entries(zip_t* archive, const std::string& name) {
       throw LogFormatError(
           name, "", "cannot read zip entry " + std::to_string(e) + ": " + zip_strerror(archive));
     ZipEntry entry{.index = index, .name = st.name, .size = st.size};
-    try {
-      (void)utf8_to_utf32(entry.name);
-    } catch (const std::invalid_argument& err) {
-      throw LogFormatError(name, "", "member name is not UTF-8 (" + std::string(err.what()) + ")");
-    }
+    if (const auto defect = member_name_defect(entry.name))
+      throw LogFormatError(name, "", "member name " + printable(entry.name) + " " + *defect);
     if (entry.size > log_data_cap() - total)
       throw LogFormatError(
           name, entry.name,
@@ -541,12 +561,9 @@ MemberSource array_member(const std::string& name, std::span<const double> data,
 /// Throws std::invalid_argument for a channel the writer cannot store.
 void check_writable(const StateLog& log, std::size_t c) {
   const ChannelInfo& info = log.channels()[c];
-  try {
-    (void)utf8_to_utf32(info.name);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("write_state_log: channel name is not UTF-8 (" +
-                                std::string(e.what()) + ")");
-  }
+  if (const auto defect = member_name_defect(info.name + kSuffix))
+    throw std::invalid_argument("write_state_log: the channel name " + printable(info.name) + " " +
+                                *defect);
   const std::size_t frames = log.frames();
   const auto width = static_cast<std::size_t>(std::max(info.width, 1));
   const std::size_t values = log.raw(static_cast<int>(c)).size();

@@ -139,7 +139,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   try {
     zip = skelarm::io::write_npz(log_members(meta_text, raw, meta));
   } catch (const std::invalid_argument&) {
-    return 0;  // text encode_npy_string cannot store (not UTF-8): no log to read
+    return 0;  // text or a member name an npz cannot store (not UTF-8, a control character)
   }
   StateLog log;
   try {

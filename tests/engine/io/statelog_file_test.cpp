@@ -842,3 +842,23 @@ TEST_CASE("statelog_file: logs are read only from regular files", "[io][npz][sta
   CHECK_THAT(error_of(dir.path),
              Equals(dir.path.string() + ": the log is a folder; skelarm reads regular files only"));
 }
+
+TEST_CASE("statelog_file: a name libzip cannot store is refused before the archive is built",
+          "[io][npz][statelog]") {
+  // libzip keeps UTF-8 member names without C0 controls or DEL (a fuzzer found "\f" in a
+  // channel name failing inside zip_file_add): both writers say so as a bad argument, and the
+  // reader refuses such a name too, so whatever it reads can be written again.
+  StateLog log;
+  const int c = log.add_channel({"odd\fname", 0, "", "", {}});
+  log.begin_frame(0.0);
+  log.set(c, 1.0);
+  CHECK_THROWS_AS(skelarm::io::write_state_log_bytes(log), std::invalid_argument);
+  CHECK_THROWS_WITH(skelarm::io::write_state_log_bytes(log),
+                    Contains("odd\\x0cname") && Contains("control character (U+000C)"));
+  const std::vector<skelarm::io::NpzMember> members{{"tab\there.npy", {1, 2, 3}}};
+  CHECK_THROWS_AS(skelarm::io::write_npz(members), std::invalid_argument);
+  const std::vector<skelarm::io::NpzMember> del{{"del\x7f.npy", {1}}};
+  CHECK_THROWS_WITH(skelarm::io::write_npz(del), Contains("control character (U+007F)"));
+  const std::vector<skelarm::io::NpzMember> fine{{"ok \xc2\xb5 name.npy", {1}}};
+  CHECK_NOTHROW(skelarm::io::write_npz(fine));
+}
