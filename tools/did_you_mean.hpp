@@ -1,6 +1,6 @@
 #pragma once
-/// @file "Did you mean" for a mistyped option or command: the closest known name by edit
-/// distance, when it is close enough to be a typo rather than another word.
+/// @file "Did you mean" for a mistyped option or command on the command line: the closest
+/// known name by io::close_matches (the matcher the input files' errors use).
 
 #include <string>
 #include <string_view>
@@ -8,15 +8,7 @@
 
 namespace skelarm::cli {
 
-/// Edit distance: insertions, deletions, substitutions and swaps of two neighbouring
-/// characters each cost 1 (the optimal string alignment distance).
-std::size_t edit_distance(std::string_view a, std::string_view b);
-
-/// The candidate closest to `word` when its distance is at most max(1, |word| / 3) (ties: the
-/// first in `candidates`); empty when none is that close.
-std::string closest_name(std::string_view word, const std::vector<std::string>& candidates);
-
-/// " (did you mean 'X'?)" for the closest name, or "" when there is none.
+/// " (did you mean 'X'?)" for the closest of `candidates`, or "" when none is close enough.
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace skelarm::cli
