@@ -23,6 +23,7 @@
 #include "cli_validators.hpp"
 #include "cli_values.hpp"
 #include "compare_command.hpp"
+#include "engine/base/text.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/input_error.hpp"
 #include "engine/io/log_export.hpp"
@@ -628,6 +629,14 @@ int batch_command(const BatchArgs& a) {
   return code;
 }
 
+/// "TEXT (default N)", N being the cap a fresh io::WorkLimits holds, so the help states the
+/// limit the loader really enforces.
+std::string with_default_limit(const std::string& text, double cap) {
+  const bool whole = cap == std::floor(cap) && std::abs(cap) < 1e15;
+  return text + " (default " +
+         (whole ? std::to_string(static_cast<long long>(cap)) : format_number(cap)) + ")";
+}
+
 void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool report,
                          bool optional_pictures = true) {
   if (pictures) {
@@ -639,11 +648,13 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
         ->type_name("N")
         ->check(kFramesPerSecond);
     sub->add_option("--max-frames", a.limits.max_frames,
-                    "refuse a run planning more animation frames (default 100000)")
+                    with_default_limit("refuse a run planning more animation frames",
+                                       io::WorkLimits{}.max_frames))
         ->type_name("N")
         ->check(untagged(CLI::PositiveNumber));
-    sub->add_option("--max-ghosts", a.limits.max_ghosts,
-                    "refuse a [render].ghosts above this (default 1000)")
+    sub->add_option(
+           "--max-ghosts", a.limits.max_ghosts,
+           with_default_limit("refuse a [render].ghosts above this", io::WorkLimits{}.max_ghosts))
         ->type_name("N")
         ->check(untagged(CLI::NonNegativeNumber));
     sub->add_option("--size", a.size, "frame size in pixels (overrides [render].size)")
@@ -677,13 +688,15 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
 
 /// --max-steps, for the subcommands that simulate.
 void add_step_limit(CLI::App* sub, ProductArgs& a) {
-  sub->add_option("--max-steps", a.limits.max_steps,
-                  "refuse a run of more simulation steps, task.duration / simulator.dt (default "
-                  "100000000)")
+  sub->add_option(
+         "--max-steps", a.limits.max_steps,
+         with_default_limit("refuse a run of more simulation steps, task.duration / simulator.dt",
+                            io::WorkLimits{}.max_steps))
       ->type_name("N")
       ->check(untagged(CLI::PositiveNumber));
   sub->add_option("--max-log-gib", a.limits.max_log_gib,
-                  "refuse a run whose log would need more memory, GiB (default 4)")
+                  with_default_limit("refuse a run whose log would need more memory, GiB",
+                                     io::WorkLimits{}.max_log_gib))
       ->type_name("N")
       ->check(untagged(CLI::PositiveNumber));
 }

@@ -100,3 +100,15 @@ TEST_CASE("help: the top-level help says which flags take degrees and which radi
   CHECK_THAT(top, !Contains("radians on the command line"));
   CHECK_THAT(test::run_skelarm({"run", "--help"}).out, Contains("--pose") && Contains("degrees"));
 }
+
+TEST_CASE("help: the work limits' defaults are the caps the loader enforces", "[cli][help]") {
+  // The caps as the README's reliability table gives them (1 GiB of log memory, not 4).
+  const auto help = test::run_skelarm({"run", "--help"});
+  REQUIRE(help.exit_code == 0);
+  const std::regex log_cap(R"(--max-log-gib N\s+refuse a run whose log would need more memory, )"
+                           R"(GiB \(default 1\))");
+  CHECK(std::regex_search(help.out, log_cap));
+  CHECK_THAT(help.out, Contains("simulator.dt (default 100000000)") &&
+                           Contains("animation frames (default 100000)") &&
+                           Contains("above this (default 1000)"));
+}
