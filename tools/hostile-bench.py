@@ -4,8 +4,8 @@
     tools/hostile-bench.py SKELARM [--runs N]        (default 5)
 
 Each case is a file a pull request could bring (a scenario planning millions of frames, a dt
-that would need 10^300 steps, two billion ghosts, /dev/zero as a scenario, a 2 GB zip bomb of
-1.1 MB, TOML nested 10 000 levels deep) run under an address-space limit of 512 MB. For each:
+that would need 10^300 steps, two billion ghosts, /dev/zero as a scenario, a zip bomb of 2 MB
+that inflates to 2 GB, TOML nested 10 000 levels deep) run under an address-space limit of 512 MB. For each:
 the exit code (must be 2), the median wall time of N runs with min-max, and the largest peak
 RSS. Then the time from SIGTERM to exit of a long simulation (must be 143). Writes its inputs to a
 temporary folder; runs with the standard library and, for the zip bomb, numpy.
