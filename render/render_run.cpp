@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <future>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -23,6 +24,7 @@
 #include "render/scene/plot.hpp"
 #include "render/scene/run_plots.hpp"
 #include "render/scene/svg.hpp"
+#include "render/text.hpp"
 
 extern char** environ;
 
@@ -301,6 +303,42 @@ int frame_digits(std::size_t total) {
   return digits;
 }
 
+// A figure of the run (path.png or a plot) ready to draw: its scene and that scene as SVG.
+struct Figure {
+  fs::path png;     // relative to the output folder
+  Scene scene;      // built once, for the PNG and the SVG
+  std::string svg;  // scene_svg(scene)
+};
+
+// Every figure of the run with the time spent building scenes and SVG text.
+struct Figures {
+  std::vector<Figure> list;
+  double scene_seconds{0.0};
+  double svg_seconds{0.0};
+};
+
+// The figures' scenes and SVG text, measured with a font of their own (the canvas's font file,
+// so the same measurements and scenes): this runs on its own thread while the GL context is
+// created and the frames are drawn, since only drawing the PNGs needs the canvas.
+Figures build_figures(const PlotSpec& path_spec, const std::vector<RunPlot>& plots) {
+  const Font font;
+  Figures out;
+  out.list.reserve(plots.size() + 1);
+  const auto add = [&](const PlotSpec& spec, const fs::path& png) {
+    const auto t0 = Clock::now();
+    Scene scene = plot_scene(spec, font);
+    const auto t1 = Clock::now();
+    std::string svg = scene_svg(scene, scene.width, scene.height);
+    out.scene_seconds += seconds(t0, t1);
+    out.svg_seconds += seconds(t1, Clock::now());
+    out.list.push_back({.png = png, .scene = std::move(scene), .svg = std::move(svg)});
+  };
+  add(path_spec, "path.png");
+  for (const RunPlot& p : plots)
+    add(p.spec, p.file);
+  return out;
+}
+
 // One rendering in progress: the canvas, the PNG writer and the time spent per stage.
 class RunRenderer {
  public:
@@ -349,15 +387,17 @@ class RunRenderer {
     }
   }
 
-  // A plot scene built once, drawn and written to `rel` (PNG) and beside it as SVG.
-  void plot(const PlotSpec& spec, const fs::path& rel) {
-    draw([&](Scene& scene) { scene = plot_scene(spec, metrics()); });
-    submit(rel);
+  // A figure built on the figure thread: its PNG drawn from the same scene, its SVG written
+  // beside it (and kept for the report).
+  void figure(Figure& f) {
+    canvas_.draw(f.scene, image_);
+    submit(f.png);
     const auto t0 = Clock::now();
-    const fs::path svg = fs::path(rel).replace_extension(".svg");
-    write_svg_file(scene_svg(scene_, scene_.width, scene_.height), out_ / svg);
+    const fs::path svg = fs::path(f.png).replace_extension(".svg");
+    write_svg_file(f.svg, out_ / svg);
     result_.files.push_back(svg);
     result_.svg_seconds += seconds(t0, Clock::now());
+    result_.svgs.push_back({.file = svg, .markup = std::move(f.svg)});
   }
 
   // Wait for every file and fill in the timings.
@@ -413,16 +453,21 @@ RenderResult render_run(const RenderInput& input, const RenderOptions& options,
   const PlotSpec path_spec = path_plot_spec(input, options);
   const double spec_seconds = seconds(t0, Clock::now());
 
+  // The figures need no GL: built beside the context creation and the frames. The future
+  // joins the thread on every way out, before the scenes it reads go away.
+  std::future<Figures> figures =
+      std::async(std::launch::async, build_figures, std::cref(path_spec), std::cref(plots));
   RenderResult result;
   RunRenderer renderer(options, out, result);
   if (!plots.empty()) fs::create_directories(out / "plots");  // a bare recording may have none
   if (options.frames) fs::create_directories(out / "frames");
   remove_stale(out, options.frames, plots);
   if (options.frames || options.video) renderer.frames(input);
-  renderer.plot(path_spec, "path.png");
-  for (const RunPlot& p : plots)
-    renderer.plot(p.spec, p.file);
-  renderer.finish(spec_seconds);
+  Figures built = figures.get();
+  for (Figure& f : built.list)
+    renderer.figure(f);
+  result.svg_seconds += built.svg_seconds;
+  renderer.finish(spec_seconds + built.scene_seconds);
   result.wall_seconds = seconds(wall_start, Clock::now());
   return result;
 }

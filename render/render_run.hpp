@@ -29,16 +29,23 @@ struct RenderOptions : SceneOptions {
   std::function<void(long, long)> progress;
 };
 
+/// A figure written as SVG, with its markup (so a report can inline it without reading it back).
+struct SvgFigure {
+  std::filesystem::path file;  ///< relative to the output folder, e.g. "plots/torque.svg"
+  std::string markup;          ///< the file's contents
+};
+
 /// What was written and what it cost.
 struct RenderResult {
   long frames{0};  ///< animation frames drawn (0 without frames and video)
   std::vector<std::filesystem::path> files;  ///< relative to the output folder, in write order
   std::string renderer;                      ///< Canvas::renderer()
-  double scene_seconds{0.0};                 ///< building scenes (CPU)
-  CanvasTimings canvas;                      ///< draw / read-back
-  double encode_seconds{0.0};                ///< PNG encode + write (summed over threads)
-  double svg_seconds{0.0};                   ///< writing path.svg and plots/*.svg
-  double wall_seconds{0.0};                  ///< the whole render_run call
+  std::vector<SvgFigure> svgs;  ///< path.svg and plots/*.svg as written, in write order
+  double scene_seconds{0.0};    ///< building scenes (CPU; the figures' on their own thread)
+  CanvasTimings canvas;         ///< draw / read-back
+  double encode_seconds{0.0};   ///< PNG encode + write (summed over threads)
+  double svg_seconds{0.0};      ///< making and writing path.svg and plots/*.svg (CPU)
+  double wall_seconds{0.0};     ///< the whole render_run call
 };
 
 /// The animation formats --video writes, by the file's extension.
@@ -64,8 +71,9 @@ std::optional<VideoFormat> video_format_of(const std::filesystem::path& file);
 void limit_gl_threads(int threads);
 
 /// Render everything into `out` (frames/, path.png and path.svg, plots/*.png and *.svg: each
-/// picture's scene is built once and written both ways). Throws std::invalid_argument before
-/// any work for a video of an unknown format, GlUnavailable when no GL
+/// picture's scene is built once and written both ways; the figures' scenes and SVG text are
+/// built on a thread of their own while the GL context is created and the frames drawn). Throws
+/// std::invalid_argument before any work for a video of an unknown format, GlUnavailable when no GL
 /// context can be created, std::runtime_error when a file cannot be written or ffmpeg fails, or
 /// (before any work) when the video path holds something other than a regular file.
 RenderResult render_run(const RenderInput& input, const RenderOptions& options,

@@ -530,16 +530,10 @@ std::size_t check_svg_tag(std::string_view text, std::size_t at) {
   return std::string_view::npos;
 }
 
-/// The SVG file's markup for inlining in the page, when it is an <svg> of the subset
+/// `text` (an SVG file's contents) for inlining in the page, when it is an <svg> of the subset
 /// render::scene_svg writes (its elements, quoted attributes, no script, link or style);
 /// nullopt with `why` set otherwise, so a planted file cannot run script in the report.
-std::optional<std::string> inline_svg(const fs::path& file, std::string& why) {
-  std::ifstream in(file, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) {
-    why = "cannot be read";
-    return std::nullopt;
-  }
+std::optional<std::string> checked_svg(std::string text, std::string& why) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
     text.pop_back();
   bool ok = text.starts_with("<svg ") && text.ends_with("</svg>");
@@ -554,18 +548,39 @@ std::optional<std::string> inline_svg(const fs::path& file, std::string& why) {
   return text;
 }
 
+/// The SVG file's markup for inlining in the page (checked_svg); nullopt with `why` set when it
+/// cannot be read or is not of the subset skelarm writes.
+std::optional<std::string> inline_svg(const fs::path& file, std::string& why) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) {
+    why = "cannot be read";
+    return std::nullopt;
+  }
+  return checked_svg(std::move(text), why);
+}
+
+/// The markup of `name` (relative to the run folder) when the caller passed it in memory.
+const std::string* markup_in_memory(const ReportPage& page, const std::string& name) {
+  for (const auto& [file, markup] : page.svg_markup)
+    if (file == name) return &markup;
+  return nullptr;
+}
+
 // A figure of the page: the SVG beside `png` inlined when there is a usable one, else the PNG;
 // nullopt (with the reasons in stats.skipped) when neither can be shown. `name` is the PNG's
 // path relative to the run folder.
-std::optional<std::string> figure_picture(const fs::path& png, const std::string& name,
-                                          std::string_view alt, ReportStats& stats,
-                                          std::size_t& png_bytes, std::string& shown_name) {
+std::optional<std::string> figure_picture(const ReportPage& page, const fs::path& png,
+                                          const std::string& name, std::string_view alt,
+                                          ReportStats& stats, std::size_t& png_bytes,
+                                          std::string& shown_name) {
   const fs::path svg_file = fs::path(png).replace_extension(".svg");
   const std::string svg_name = fs::path(name).replace_extension(".svg").generic_string();
   std::string why;
   std::error_code ec;
-  if (fs::exists(svg_file, ec)) {
-    if (auto svg = inline_svg(svg_file, why)) {
+  const std::string* in_memory = markup_in_memory(page, svg_name);
+  if (in_memory || fs::exists(svg_file, ec)) {
+    if (auto svg = in_memory ? checked_svg(*in_memory, why) : inline_svg(svg_file, why)) {
       stats.svg_bytes += svg->size();
       shown_name = svg_name;
       return "<div class=\"pic svg\" role=\"img\" aria-label=\"" + esc(alt) + "\">" + *svg +
@@ -582,8 +597,9 @@ std::optional<std::string> figure_picture(const fs::path& png, const std::string
   return std::nullopt;
 }
 
-std::string figures_section(const fs::path& run_dir, const std::string& reference_note,
-                            ReportStats& stats) {
+std::string figures_section(const ReportPage& page, ReportStats& stats) {
+  const fs::path& run_dir = page.run_dir;
+  const std::string& reference_note = page.reference_note;
   std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n";
   out +=
       "<p class=\"note\">Every error is reference minus actual (q_ref − q, p_r − p). Click a "
@@ -593,7 +609,7 @@ std::string figures_section(const fs::path& run_dir, const std::string& referenc
   out += "<div class=\"figures\">\n";
   int shown = 0;
   std::string file;
-  if (auto pic = figure_picture(run_dir / "path.png", "path.png", "endpoint path", stats,
+  if (auto pic = figure_picture(page, run_dir / "path.png", "path.png", "endpoint path", stats,
                                 stats.path_bytes, file)) {
     out += "<figure id=\"fig-path\" class=\"zoom\" tabindex=\"0\">" + *pic + "<figcaption>" +
            esc(file) +
@@ -603,7 +619,7 @@ std::string figures_section(const fs::path& run_dir, const std::string& referenc
   }
   for (const fs::path& png : list_plots(run_dir)) {
     const std::string name = "plots/" + png.filename().string();
-    if (auto pic = figure_picture(png, name, name, stats, stats.plot_bytes, file)) {
+    if (auto pic = figure_picture(page, png, name, name, stats, stats.plot_bytes, file)) {
       std::string caption = plot_caption(png.stem().string());
       if (png.stem() == "joint_error" && !reference_note.empty()) caption += " " + reference_note;
       out += "<figure class=\"plot zoom\" tabindex=\"0\">" + *pic + "<figcaption>" + esc(file) +
@@ -670,7 +686,9 @@ std::string animation_section(const ReportPage& page, ReportStats& stats, std::s
               : std::string{}) +
          (exact_times ? "." : "; frame times are approximate (spread evenly over the run).") +
          "</p>\n";
-  out += "<div class=\"player\"><div class=\"stage\" id=\"frames\">\n" + imgs + "</div>\n";
+  out += "<div class=\"player\"><div class=\"stage\" id=\"frames\">\n";
+  out += imgs;  // the frames are most of the page: appended, not copied into a temporary
+  out += "</div>\n";
   out +=
       "<div class=\"controls\"><button type=\"button\" id=\"play\">Play</button>"
       "<input type=\"range\" id=\"seek\" min=\"0\" max=\"" +
@@ -684,7 +702,8 @@ std::string animation_section(const ReportPage& page, ReportStats& stats, std::s
       "<label><input type=\"checkbox\" id=\"loop\"> loop</label>"
       "<span class=\"note\">keys: ← → one frame, space play/pause</span></div></div>\n";
   data = script_json(Json{{"times", times}, {"frames", numbers}, {"total", files.size()}});
-  return out + "</section>\n";
+  out += "</section>\n";
+  return out;
 }
 
 std::string scenario_section(const ReportPage& page) {
@@ -932,9 +951,10 @@ std::string report_html(const ReportPage& page, ReportStats* stats_out) {
 
   std::string frame_data;
   const std::string animation = animation_section(page, stats, frame_data);
-  const std::string figures = figures_section(page.run_dir, page.reference_note, stats);
+  const std::string figures = figures_section(page, stats);
 
   std::string out = detail::page_open(title, kPlayerCss);
+  out.reserve(out.size() + animation.size() + figures.size() + (64 << 10));
   out += "<main>\n<header><h1>" + esc(title) + "</h1><span class=\"badge " +
          (passed ? "pass" : "fail") + "\">" + verdict(m) + "</span></header>\n";
   out += "<p class=\"note\">Scenario <strong id=\"scenario-name\">" + esc(scenario) +

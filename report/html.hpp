@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace skelarm::report {
@@ -23,6 +24,10 @@ struct ReportPage {
   /// Why the joint error ripples (RunFacts::reference_note), added to its plot's caption and
   /// the figures' note; empty = nothing to say.
   std::string reference_note{};
+  /// Figures the caller has in memory, by path relative to run_dir ("path.svg",
+  /// "plots/torque.svg") with their markup: used instead of reading those files back (the same
+  /// checks apply). A figure not listed is read from run_dir.
+  std::vector<std::pair<std::string, std::string>> svg_markup{};
 };
 
 /// What went into a page, by size (bytes of base64 text in the page).

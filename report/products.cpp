@@ -153,7 +153,8 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
                         .scenario_toml = request.context.scenario_toml,
                         .run_dir = request.images_dir,
                         .frame_times = request.frame_times,
-                        .reference_note = facts.reference_note};
+                        .reference_note = facts.reference_note,
+                        .svg_markup = request.svg_markup};
   io::write_file_atomically(dir / "report.html", report_html(page), "report.html");
   io::write_file_atomically(dir / "summary.md", outcome.summary_md, "summary.md");
   return outcome;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/io/scenario.hpp"
@@ -71,6 +72,8 @@ struct ReportRequest {
   /// The baseline metrics.json to gate against (baseline.hpp); nullopt: no baseline check.
   std::optional<std::filesystem::path> baseline{};
   RegressionMargins margins{};  ///< the allowed regression per metric (with a baseline)
+  /// Figures just rendered, in memory (ReportPage::svg_markup): not read back from images_dir.
+  std::vector<std::pair<std::string, std::string>> svg_markup{};
 };
 
 /// What write_report found.

@@ -61,10 +61,12 @@ report::RunFacts facts_of(const LoadedScenario& loaded, const StateLog& log) {
   return report::run_facts(loaded.scenario, build_loaded(loaded), log);
 }
 
-// Frames, path.png and plots/ into `dir`, with a progress line on a terminal.
-void render_pictures(const LoadedScenario& loaded, const StateLog& log,
-                     const report::RunFacts& facts, const render::RenderOptions& settings,
-                     const ProductOptions& options, const fs::path& dir, ProductOutcome& outcome) {
+// Frames, path.png and plots/ into `dir`, with a progress line on a terminal. Returns the
+// figures' SVG markup by file (relative to `dir`), for the report.
+std::vector<std::pair<std::string, std::string>> render_pictures(
+    const LoadedScenario& loaded, const StateLog& log, const report::RunFacts& facts,
+    const render::RenderOptions& settings, const ProductOptions& options, const fs::path& dir,
+    ProductOutcome& outcome) {
   render::RenderInput in;
   in.log = &log;
   in.arm = facts.arm;
@@ -96,7 +98,7 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
                    total);
     if (k == total) std::fputc('\n', stderr);
   };
-  const render::RenderResult r = render::render_run(in, ro, dir);
+  render::RenderResult r = render::render_run(in, ro, dir);
   outcome.renderer = r.renderer;
   outcome.frames = r.frames;
   char split[160];
@@ -104,6 +106,10 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
                 "scene %.3f s, draw %.3f s, read-back %.3f s, PNG encode %.3f CPU-s",
                 r.scene_seconds, r.canvas.draw, r.canvas.readback, r.encode_seconds);
   outcome.render_split = split;
+  std::vector<std::pair<std::string, std::string>> svgs;
+  for (const render::SvgFigure& f : r.svgs)
+    svgs.emplace_back(f.file.generic_string(), f.markup);
+  return svgs;
 }
 
 // Where the run came from, for metrics.json's context block.
@@ -161,15 +167,18 @@ void check_thresholds_syntax(const std::vector<std::string>& thresholds) {
 
 ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
                               const fs::path& dir, const ProductOptions& options,
-                              std::map<std::string, double> wall, const std::string& log_file) {
+                              std::map<std::string, double> wall, const std::string& log_file,
+                              const AfterRender& after_render) {
   ProductOutcome outcome;
   const report::RunFacts facts = facts_of(loaded, log);
   const render::RenderOptions settings = render_options(loaded.scenario, options);
+  std::vector<std::pair<std::string, std::string>> svgs;  // the figures, for the report
   if (options.render) {
     const auto start = std::chrono::steady_clock::now();
-    render_pictures(loaded, log, facts, settings, options, dir, outcome);
+    svgs = render_pictures(loaded, log, facts, settings, options, dir, outcome);
     wall["render"] = seconds_since(start);
   }
+  if (after_render) after_render(wall);
   throw_if_interrupted();
   if (options.report) {
     const auto start = std::chrono::steady_clock::now();
@@ -177,7 +186,8 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
         .context = report_context(loaded, outcome, wall, log_file),
         .overrides = parse_cli_thresholds(options.thresholds),
         .images_dir = options.render || options.images_dir.empty() ? dir : options.images_dir,
-        .junit_time = wall.count("simulate") ? wall.at("simulate") : 0.0};
+        .junit_time = wall.count("simulate") ? wall.at("simulate") : 0.0,
+        .svg_markup = std::move(svgs)};
     if (options.render && settings.frames)
       request.frame_times = render::frame_times(log.time(), settings.fps);
     add_baseline(loaded, options, request);

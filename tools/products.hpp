@@ -4,6 +4,7 @@
 /// gets exactly the products of a fresh run.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -35,11 +36,17 @@ struct ProductOutcome {
 /// is given without any baseline (UsageError). Called before any work.
 void check_baseline(const LoadedScenario& loaded, const ProductOptions& products);
 
+/// Called by write_products after the pictures and before the report: waits for work done
+/// beside the render (a run's log write) and adds its wall time to the stages; may throw.
+using AfterRender = std::function<void(std::map<std::string, double>& wall)>;
+
 /// Write the products of `log` into `dir`. `wall` holds the stage times so far (load,
-/// simulate); `log_file` names the log in the report. Throws render::GlUnavailable,
+/// simulate); `log_file` names the log in the report; `after_render` (when set) runs between
+/// the pictures and the report. Throws render::GlUnavailable,
 /// std::invalid_argument for a bad threshold, std::runtime_error when a file cannot be written.
 ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
                               const std::filesystem::path& dir, const ProductOptions& options,
-                              std::map<std::string, double> wall, const std::string& log_file);
+                              std::map<std::string, double> wall, const std::string& log_file,
+                              const AfterRender& after_render = {});
 
 }  // namespace skelarm::cli

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -204,9 +205,10 @@ namespace {
 // Run write_products inside the staging folder, turning its failures into CLI errors.
 ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log,
                                const fs::path& dir, const ProductOptions& products,
-                               std::map<std::string, double> wall, const std::string& log_file) {
+                               std::map<std::string, double> wall, const std::string& log_file,
+                               const AfterRender& after_render = {}) {
   try {
-    return write_products(loaded, log, dir, products, std::move(wall), log_file);
+    return write_products(loaded, log, dir, products, std::move(wall), log_file, after_render);
   } catch (const render::GlUnavailable& e) {
     throw OutputError(std::string(e.what()) + " (--no-render skips the pictures)");
   } catch (const std::invalid_argument&) {
@@ -294,6 +296,26 @@ void print_json_line(const nlohmann::ordered_json& j) {
   std::cout.flush();
 }
 
+namespace {
+
+// run.sklog.npz and scenario.toml into `dir`; returns the wall time it took. Throws OutputError
+// (naming `out`) when they cannot be written.
+double write_run_files(const LoadedScenario& loaded, const StateLog& log, const fs::path& dir,
+                       const fs::path& out) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    io::write_state_log(log, dir / "run.sklog.npz");
+    io::save_scenario(portable_scenario(loaded), dir / "scenario.toml");
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is no output error: exit 4, "internal error"
+  } catch (const std::exception& e) {
+    throw OutputError(out.string() + ": cannot write the run's files: " + e.what());
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options) {
   check_baseline(loaded, options.products);  // a bad baseline: exit 2, nothing made
   // The output is checked (and its staging folder made) before any work.
@@ -306,23 +328,20 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const auto log_start = std::chrono::steady_clock::now();
-  try {
-    io::write_state_log(log, staging.path() / "run.sklog.npz");
-    io::save_scenario(portable_scenario(loaded), staging.path() / "scenario.toml");
-  } catch (const std::bad_alloc&) {
-    throw;  // out of memory is no output error: exit 4, "internal error"
-  } catch (const std::exception& e) {
-    throw OutputError(options.out.string() + ": cannot write the run's files: " + e.what());
-  }
+  // The log and scenario.toml are written on a thread of their own while the pictures are
+  // drawn; write_products waits for it before the report (which records its wall time). The
+  // future joins the thread on every way out, before the staging folder is removed.
+  // Without pictures there is nothing to overlap: the log is written when the report asks.
+  const std::launch overlap = options.products.render ? std::launch::async : std::launch::deferred;
+  std::future<double> log_written = std::async(
+      overlap, [&] { return write_run_files(loaded, log, staging.path(), options.out); });
   ProductOptions products = options.products;
   products.quiet = options.quiet;
   products.progress_label = options.progress_label;
-  const double log_wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - log_start).count();
   const ProductOutcome p = staged_products(
-      loaded, log, staging.path(), products,
-      {{"load", options.load_seconds}, {"simulate", wall}, {"log", log_wall}}, "run.sklog.npz");
+      loaded, log, staging.path(), products, {{"load", options.load_seconds}, {"simulate", wall}},
+      "run.sklog.npz",
+      [&](std::map<std::string, double>& stages) { stages["log"] = log_written.get(); });
   throw_if_interrupted();  // the last moment a signal keeps the previous folder
   staging.commit();
 

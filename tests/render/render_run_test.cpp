@@ -169,6 +169,12 @@ TEST_CASE("render_run draws the reach log: frames, path and plots", "[render_run
   CHECK(r.files[71] == "plots/path_error.png");  // the reach tracks within a pixel of path.png
   for (const fs::path& f : r.files)
     CHECK(fs::is_regular_file(dir.path / f));
+  // The figures' SVG markup handed back for the report is what their files hold, in file order.
+  REQUIRE(r.svgs.size() == 1 + 5);
+  for (std::size_t i = 0; i < r.svgs.size(); ++i) {
+    CHECK(r.svgs[i].file == r.files[62 + 2 * i]);
+    CHECK(r.svgs[i].markup == read_text(dir.path / r.svgs[i].file));
+  }
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.png"));
   CHECK_FALSE(fs::exists(dir.path / "plots/mpc_solve_time.svg"));
   CHECK_FALSE(r.renderer.empty());

@@ -113,3 +113,32 @@ TEST_CASE("an SVG that is not of the subset skelarm writes is not inlined", "[ht
           "plots/torque.svg: not an SVG of the elements skelarm writes (not inlined)");
   }
 }
+
+TEST_CASE("figures passed in memory are inlined without reading their files, with the same checks",
+          "[html][svg]") {
+  const fs::path dir = make_run_folder("svg_memory", 1);
+  // On disk: a path.svg the page must not read (the caller's copy wins) and no plot SVGs.
+  write_text(dir / "path.svg", plot_svg("On disk"));
+  ReportPage page = page_for(dir);
+  page.svg_markup = {{"path.svg", plot_svg("In memory") + "\n"},
+                     {"plots/joint_error.svg", plot_svg("Joint error in memory")},
+                     {"plots/torque.svg",
+                      "<svg xmlns=\"http://www.w3.org/2000/svg\"><script>"
+                      "alert(1)</script></svg>"}};
+  ReportStats stats;
+  const std::string html = report_html(page, &stats);
+  CHECK(html.find(">In memory</text>") != std::string::npos);
+  CHECK(html.find(">On disk</text>") == std::string::npos);
+  CHECK(html.find(">Joint error in memory</text>") != std::string::npos);
+  CHECK(html.find("path.svg: the endpoint path") != std::string::npos);
+  CHECK(html.find("plots/joint_error.svg: Joint tracking error") != std::string::npos);
+  // The markup in memory passes the same check as a file: a script is not inlined, the PNG
+  // beside it is shown and the page says why.
+  CHECK(html.find("alert(1)") == std::string::npos);
+  CHECK(html.find("plots/torque.png: Joint torques") != std::string::npos);
+  REQUIRE(stats.skipped.size() == 1);
+  CHECK(stats.skipped[0] ==
+        "plots/torque.svg: not an SVG of the elements skelarm writes (not inlined)");
+  CHECK(count(html, "<svg ") == 2);
+  CHECK(count(html, "<img ") == 1 + 1);  // torque.png and the frame
+}
