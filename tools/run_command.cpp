@@ -330,18 +330,24 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
 
   // The log and scenario.toml are written on a thread of their own while the pictures are
   // drawn; write_products waits for it before the report (which records its wall time). The
-  // future joins the thread on every way out, before the staging folder is removed.
-  // Without pictures there is nothing to overlap: the log is written when the report asks.
-  const std::launch overlap = options.products.render ? std::launch::async : std::launch::deferred;
-  std::future<double> log_written = std::async(
-      overlap, [&] { return write_run_files(loaded, log, staging.path(), options.out); });
+  // future joins the thread on every way out, before the staging folder is removed. Without
+  // pictures there is nothing to overlap: the log is written first, as it always was.
+  std::future<double> log_written;
+  double log_wall = 0.0;
+  if (options.products.render)
+    log_written = std::async(std::launch::async, [&] {
+      return write_run_files(loaded, log, staging.path(), options.out);
+    });
+  else
+    log_wall = write_run_files(loaded, log, staging.path(), options.out);
   ProductOptions products = options.products;
   products.quiet = options.quiet;
   products.progress_label = options.progress_label;
   const ProductOutcome p = staged_products(
       loaded, log, staging.path(), products, {{"load", options.load_seconds}, {"simulate", wall}},
-      "run.sklog.npz",
-      [&](std::map<std::string, double>& stages) { stages["log"] = log_written.get(); });
+      "run.sklog.npz", [&](std::map<std::string, double>& stages) {
+        stages["log"] = log_written.valid() ? log_written.get() : log_wall;
+      });
   throw_if_interrupted();  // the last moment a signal keeps the previous folder
   staging.commit();
 
