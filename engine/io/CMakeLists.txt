@@ -6,12 +6,15 @@ find_package(tomlplusplus REQUIRED)
 skelarm_include_root(skelarm_io engine io)
 target_link_libraries(skelarm_io PUBLIC skelarm::engine PRIVATE tomlplusplus::tomlplusplus)
 skelarm_target_defaults(skelarm_io)
-# .sklog.npz archives (statelog_file.cpp) are read and written with libzip. Found through
+# .sklog.npz archives are written with zlib (npz_writer.cpp: raw deflate on several threads)
+# and read with libzip (statelog_file.cpp). Found through
 # pkg-config: Debian 12's libzip CMake config fails unless the zipcmp/zipmerge/ziptool
 # packages are installed too. Only its header is used at build time: libzip_loader.cpp opens
-# libzip.so.4 at the first archive, so processes that write none start without it.
+# libzip.so.4 at the first archive read, so processes that read none start without it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED libzip>=1.6)  # 1.6: zip_file_set_dostime
 target_include_directories(skelarm_io PRIVATE ${LIBZIP_INCLUDE_DIRS})
 target_compile_options(skelarm_io PRIVATE ${LIBZIP_CFLAGS_OTHER})
 target_link_libraries(skelarm_io PRIVATE ${CMAKE_DL_LIBS})
+find_package(ZLIB REQUIRED)
+target_link_libraries(skelarm_io PRIVATE ZLIB::ZLIB Threads::Threads)

@@ -1,8 +1,9 @@
 // libzip on demand: skelarm does not link libzip (which maps libcrypto and libbz2 at start-up,
 // ~0.7 ms of every process, measured by tools/startup-bench.py); these definitions of the
-// libzip functions that statelog_file.cpp calls open libzip.so.4 with dlopen at the first
-// call and forward to it. <zip.h> checks each signature. A new libzip call in io needs one
-// line here (the link fails with "undefined reference to zip_…" until it has one).
+// libzip functions that statelog_file.cpp calls to read a log open libzip.so.4 with dlopen at
+// the first call and forward to it (logs are written by npz_writer.cpp with zlib alone). <zip.h>
+// checks each signature. A new libzip call in io needs one line here (the link fails with
+// "undefined reference to zip_…" until it has one).
 
 #include <dlfcn.h>
 #include <zip.h>
@@ -41,33 +42,19 @@ void* libzip_symbol(const char* name) {
   }
 
 // clang-format off
-SKELARM_LIBZIP_FORWARD(int, zip_close, (zip_t* a), (a))
 SKELARM_LIBZIP_FORWARD(void, zip_discard, (zip_t* a), (a))
 SKELARM_LIBZIP_FORWARD(int, zip_error_code_zip, (const zip_error_t* a), (a))
 SKELARM_LIBZIP_FORWARD(void, zip_error_fini, (zip_error_t* a), (a))
 SKELARM_LIBZIP_FORWARD(void, zip_error_init, (zip_error_t* a), (a))
 SKELARM_LIBZIP_FORWARD(const char*, zip_error_strerror, (zip_error_t* a), (a))
 SKELARM_LIBZIP_FORWARD(int, zip_fclose, (zip_file_t* a), (a))
-SKELARM_LIBZIP_FORWARD(zip_int64_t, zip_file_add, (zip_t* a, const char* b, zip_source_t* c, zip_flags_t d), (a, b, c, d))
-SKELARM_LIBZIP_FORWARD(int, zip_file_set_dostime, (zip_t* a, zip_uint64_t b, zip_uint16_t c, zip_uint16_t d, zip_flags_t e), (a, b, c, d, e))
-SKELARM_LIBZIP_FORWARD(int, zip_file_set_external_attributes, (zip_t* a, zip_uint64_t b, zip_flags_t c, zip_uint8_t d, zip_uint32_t e), (a, b, c, d, e))
 SKELARM_LIBZIP_FORWARD(const char*, zip_file_strerror, (zip_file_t* a), (a))
 SKELARM_LIBZIP_FORWARD(zip_file_t*, zip_fopen_index, (zip_t* a, zip_uint64_t b, zip_flags_t c), (a, b, c))
 SKELARM_LIBZIP_FORWARD(zip_int64_t, zip_fread, (zip_file_t* a, void* b, zip_uint64_t c), (a, b, c))
 SKELARM_LIBZIP_FORWARD(zip_int64_t, zip_get_num_entries, (zip_t* a, zip_flags_t b), (a, b))
 SKELARM_LIBZIP_FORWARD(zip_t*, zip_open_from_source, (zip_source_t* a, int b, zip_error_t* c), (a, b, c))
-SKELARM_LIBZIP_FORWARD(int, zip_register_cancel_callback_with_state, (zip_t* a, zip_cancel_callback b, void (*c)(void*), void* d), (a, b, c, d))
-SKELARM_LIBZIP_FORWARD(int, zip_set_file_compression, (zip_t* a, zip_uint64_t b, zip_int32_t c, zip_uint32_t d), (a, b, c, d))
-SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer, (zip_t* a, const void* b, zip_uint64_t c, int d), (a, b, c, d))
-SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer_fragment, (zip_t* a, const zip_buffer_fragment_t* b, zip_uint64_t c, int d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(zip_source_t*, zip_source_buffer_create, (const void* a, zip_uint64_t b, int c, zip_error_t* d), (a, b, c, d))
-SKELARM_LIBZIP_FORWARD(int, zip_source_close, (zip_source_t* a), (a))
-SKELARM_LIBZIP_FORWARD(zip_error_t*, zip_source_error, (zip_source_t* a), (a))
 SKELARM_LIBZIP_FORWARD(void, zip_source_free, (zip_source_t* a), (a))
-SKELARM_LIBZIP_FORWARD(void, zip_source_keep, (zip_source_t* a), (a))
-SKELARM_LIBZIP_FORWARD(int, zip_source_open, (zip_source_t* a), (a))
-SKELARM_LIBZIP_FORWARD(zip_int64_t, zip_source_read, (zip_source_t* a, void* b, zip_uint64_t c), (a, b, c))
-SKELARM_LIBZIP_FORWARD(int, zip_source_stat, (zip_source_t* a, zip_stat_t* b), (a, b))
 SKELARM_LIBZIP_FORWARD(int, zip_stat_index, (zip_t* a, zip_uint64_t b, zip_flags_t c, zip_stat_t* d), (a, b, c, d))
 SKELARM_LIBZIP_FORWARD(void, zip_stat_init, (zip_stat_t* a), (a))
 SKELARM_LIBZIP_FORWARD(const char*, zip_strerror, (zip_t* a), (a))

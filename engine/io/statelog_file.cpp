@@ -7,7 +7,6 @@
 #include <zip.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <bit>
 #include <cerrno>
@@ -32,6 +31,7 @@
 
 #include "engine/io/input_file.hpp"
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/npz_writer.hpp"
 #include "engine/io/printable.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/io/toml_depth.hpp"
@@ -57,14 +57,6 @@ constexpr char kMeta[] = "__meta__";
 constexpr char kMetaMember[] = "__meta__.npy";
 constexpr char kSuffix[] = ".npy";
 constexpr std::int64_t kSchemaVersion = 1;
-/// Deflate level 1: logs are mostly float64 noise that level 6 (numpy's default) shrinks by
-/// only 0.5 % more, at 1.5x the time of the whole 15 000-step rose run (measured).
-constexpr zip_uint32_t kDeflateLevel = 1;
-/// MS-DOS date of 1980-01-01 (the earliest a zip can say) and time 00:00:00, as numpy writes.
-constexpr zip_uint16_t kDosDate1980 = (0 << 9) | (1 << 5) | 1;
-constexpr zip_uint16_t kDosMidnight = 0;
-/// Unix mode of the members: a regular file, rw-r--r--.
-constexpr zip_uint32_t kMemberMode = 0100644;
 /// Bytes inflated from a zip member at a time.
 constexpr std::size_t kReadChunk = 64 * 1024;
 /// The fixed start of an NPY 1.0 member: magic (6), version (2), header length (2).
@@ -73,7 +65,7 @@ constexpr std::size_t kNpyPrefixBytes = 10;
 constexpr const char* kLinkKeys[] = {"length", "m", "i", "rgx", "rgy", "qmin", "qmax"};
 
 // ---------------------------------------------------------------------------------------------
-// Zip archives in memory (libzip)
+// Zip archives in memory (written by npz_writer, read with libzip)
 
 using Member = NpzMember;
 
@@ -92,10 +84,6 @@ std::string take_message(zip_error_t& err) {
   std::string msg = zip_error_strerror(&err);
   zip_error_fini(&err);
   return msg;
-}
-
-[[noreturn]] void zip_write_failure(const std::string& what) {
-  throw std::runtime_error("write_state_log: libzip failed to build the archive: " + what);
 }
 
 /// Why an archive member cannot be called `member` (libzip stores UTF-8 names without C0
@@ -118,12 +106,6 @@ std::optional<std::string> member_name_defect(std::string_view member) {
 /// The check set_log_write_cancel_check installed (null: writes are never cancelled).
 std::atomic<bool (*)()> g_write_cancelled{nullptr};
 
-/// libzip's cancel callback, called while zip_close compresses: non-zero abandons the write.
-int write_cancelled(zip_t*, void*) {
-  bool (*check)() = g_write_cancelled.load();
-  return check != nullptr && check() ? 1 : 0;
-}
-
 /// A member to write: `head` then `body`, which the caller keeps alive until the archive is
 /// built (the log's own arrays: the data is not copied).
 struct MemberSource {
@@ -132,66 +114,16 @@ struct MemberSource {
   std::span<const std::uint8_t> body{};
 };
 
-/// A libzip source of `m`'s head and body, read in place.
-zip_source_t* member_source(zip_t* archive, const MemberSource& m) {
-  // libzip only reads the fragments (freep = 0): the casts drop a const it does not need.
-  std::array<zip_buffer_fragment_t, 2> parts{};
-  std::size_t n = 0;
-  if (!m.head.empty())
-    parts[n++] = {.data = const_cast<zip_uint8_t*>(m.head.data()), .length = m.head.size()};
-  if (!m.body.empty())
-    parts[n++] = {.data = const_cast<zip_uint8_t*>(m.body.data()), .length = m.body.size()};
-  if (n == 0) return zip_source_buffer(archive, nullptr, 0, 0);
-  return zip_source_buffer_fragment(archive, parts.data(), n, 0);
-}
-
 std::vector<std::uint8_t> zip_members(std::span<const MemberSource> members) {
-  for (const MemberSource& m : members)
+  std::vector<ZipMemberInput> inputs;
+  inputs.reserve(members.size());
+  for (const MemberSource& m : members) {
     if (const auto defect = member_name_defect(m.name))
       throw std::invalid_argument("write_npz: the member name " + printable(m.name) + " " +
                                   *defect);
-  zip_error_t err;
-  zip_error_init(&err);
-  std::unique_ptr<zip_source_t, ZipSourceFree> buffer(
-      zip_source_buffer_create(nullptr, 0, 0, &err));
-  if (!buffer) zip_write_failure(take_message(err));
-  zip_t* raw = zip_open_from_source(buffer.get(), ZIP_CREATE | ZIP_TRUNCATE, &err);
-  if (!raw) zip_write_failure(take_message(err));
-  zip_error_fini(&err);
-  // The archive now owns one reference; keep ours so the buffer survives zip_close.
-  zip_source_keep(buffer.get());
-  std::unique_ptr<zip_t, ZipDiscard> archive(raw);
-  if (zip_register_cancel_callback_with_state(raw, &write_cancelled, nullptr, nullptr) != 0)
-    zip_write_failure(zip_strerror(raw));
-
-  for (const MemberSource& m : members) {
-    zip_source_t* data = member_source(raw, m);
-    if (!data) zip_write_failure(zip_strerror(raw));
-    const zip_int64_t index = zip_file_add(raw, m.name.c_str(), data, ZIP_FL_ENC_UTF_8);
-    if (index < 0) {
-      zip_source_free(data);
-      zip_write_failure(m.name + ": " + zip_strerror(raw));
-    }
-    const auto i = static_cast<zip_uint64_t>(index);
-    if (zip_set_file_compression(raw, i, ZIP_CM_DEFLATE, kDeflateLevel) != 0 ||
-        zip_file_set_dostime(raw, i, kDosMidnight, kDosDate1980, 0) != 0 ||
-        zip_file_set_external_attributes(raw, i, 0, ZIP_OPSYS_UNIX, kMemberMode << 16) != 0)
-      zip_write_failure(m.name + ": " + zip_strerror(raw));
+    inputs.push_back({.name = m.name, .head = m.head, .body = m.body});
   }
-  if (zip_close(raw) != 0) zip_write_failure(zip_strerror(raw));
-  (void)archive.release();  // zip_close freed it
-
-  zip_stat_t st;
-  zip_stat_init(&st);
-  if (zip_source_stat(buffer.get(), &st) != 0 || !(st.valid & ZIP_STAT_SIZE) ||
-      zip_source_open(buffer.get()) != 0)
-    zip_write_failure(zip_error_strerror(zip_source_error(buffer.get())));
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(st.size));
-  const zip_int64_t got = zip_source_read(buffer.get(), out.data(), out.size());
-  zip_source_close(buffer.get());
-  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
-    zip_write_failure("short read of the finished archive");
-  return out;
+  return write_zip(inputs, {.cancelled = g_write_cancelled.load()});
 }
 
 /// The zip archive of `bytes`, opened read-only with its consistency checked.

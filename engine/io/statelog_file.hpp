@@ -1,7 +1,7 @@
 #pragma once
 /// @file StateLog files (.sklog.npz, spec/statelog-format.md): a NumPy .npz archive with
 /// time.npy, one <channel>.npy per channel in recording order and __meta__.npy (TOML text),
-/// deflate-compressed like numpy.savez_compressed.
+/// deflate-compressed like numpy.savez_compressed (members that barely compress are stored).
 
 #include <cstddef>
 #include <cstdint>
@@ -32,9 +32,10 @@ inline constexpr std::size_t kMaxLogDataBytes = std::size_t{1} << 30;
 /// collides with one the writer sets).
 void write_state_log(const StateLog& log, const std::filesystem::path& path);
 
-/// A check that writing a log calls while it compresses the members (a long stage: about 40 MB/s
-/// of float64 data); when it returns true the write is abandoned with std::runtime_error and
-/// nothing is written. The CLI installs its signal check; null (the default) never cancels.
+/// A check that writing a log calls while it compresses the members (a long stage: about 50 MB/s
+/// of float64 data per core), from every compressing thread; when it returns true the write is
+/// abandoned with std::runtime_error and nothing is written. The CLI installs its signal check;
+/// null (the default) never cancels.
 void set_log_write_cancel_check(bool (*cancelled)());
 
 /// Write `log` (the same bytes) to a stream, e.g. stdout. Throws std::ios_base::failure when
@@ -73,8 +74,10 @@ struct NpzMember {
   bool operator==(const NpzMember&) const = default;
 };
 
-/// A zip archive of `members` in the given order, deflate-compressed (method 8, zlib level 1),
-/// every time stamp 1980-01-01 00:00 and mode 0644: identical input gives identical bytes.
+/// A zip archive of `members` in the given order, each deflated (method 8, zlib level 1) or
+/// stored when deflate saves less than 10 % of it (io::write_zip, the members compressed in
+/// parallel), every time stamp 1980-01-01 00:00 and mode 0644: identical input gives identical
+/// bytes.
 std::vector<std::uint8_t> write_npz(std::span<const NpzMember> members);
 /// The members of a zip archive in archive order, decompressed and checked (CRC, size) with a
 /// bounded buffer. Before inflating, the declared sizes must sum to at most kMaxLogDataBytes,

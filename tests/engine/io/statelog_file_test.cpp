@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "engine/io/meta_toml.hpp"
+#include "engine/io/npy.hpp"
+#include "engine/io/npz_writer.hpp"
 #include "engine/io/statelog_file.hpp"
 #include "engine/io/work_limits.hpp"
 #include "support/skip.hpp"
@@ -459,7 +461,9 @@ print(json.dumps(out))
     INFO("member " << member << ": our NPY bytes equal numpy's np.save of the same array");
     CHECK(same.get<bool>());
   }
-  CHECK(got["methods"] == nlohmann::json::array({8, 8, 8, 8, 8, 8, 8}));
+  // Deflated (8), or stored (0) where deflate saves less than 10 % (npz_writer_test).
+  for (const auto& method : got["methods"])
+    CHECK((method == 8 || method == 0));
   CHECK(got["dates"][0] == nlohmann::json::array({1980, 1, 1, 0, 0, 0}));
   CHECK(got["meta"] == skelarm::io::meta_to_toml(skelarm::io::state_log_meta(log, kCreatedAt)));
   if (got.contains("toml")) {
@@ -471,6 +475,71 @@ print(json.dumps(out))
     CHECK(t["extra"]["run"]["grav_vec"] == nlohmann::json::array({0.0, -9.81}));
   } else {
     WARN("Python has no tomllib (3.11+): metadata not parsed by Python");
+  }
+}
+
+TEST_CASE("statelog_file: numpy reads stored, deflated and zip64 members bit for bit",
+          "[io][npz][statelog][python]") {
+  const auto python = python_with_numpy();
+  if (!python) {
+    SKELARM_SKIP(
+        "python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
+    return;
+  }
+  TempDir dir;
+  // A channel deflate shrinks (a ramp), one it cannot (all bit patterns), small and large.
+  std::mt19937_64 rng(5);
+  std::vector<NpzMember> members;
+  for (const std::size_t n : {300u, 40000u}) {
+    std::vector<double> ramp(n), noise(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ramp[i] = 1e-3 * static_cast<double>(i / 16);
+      noise[i] = std::bit_cast<double>(rng());
+    }
+    members.push_back({"ramp" + std::to_string(n) + ".npy",
+                       skelarm::io::encode_npy(ramp, std::vector<std::size_t>{n})});
+    members.push_back({"noise" + std::to_string(n) + ".npy",
+                       skelarm::io::encode_npy(noise, std::vector<std::size_t>{n / 4, 4})});
+  }
+  std::vector<skelarm::io::ZipMemberInput> inputs;
+  for (const NpzMember& m : members) {
+    inputs.push_back({.name = m.name, .body = m.bytes});
+    std::ofstream(dir.path / m.name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(m.bytes.data()),
+               static_cast<std::streamsize>(m.bytes.size()));
+  }
+  for (const auto& [label, zip64_from] :
+       {std::pair{"plain", std::uint64_t{0xFFFFFFFF}}, std::pair{"zip64", std::uint64_t{1}}}) {
+    const fs::path file = dir.path / (std::string(label) + ".npz");
+    const Bytes zip = skelarm::io::write_zip(inputs, {.zip64_from = zip64_from});
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(zip.data()), static_cast<std::streamsize>(zip.size()));
+    const fs::path script = dir.path / "check_members.py";
+    std::ofstream(script) << R"(import json, sys, zipfile
+import numpy as np
+path, folder = sys.argv[1], sys.argv[2]
+with zipfile.ZipFile(path) as z:
+    bad = z.testzip()
+    methods = {i.filename: i.compress_type for i in z.infolist()}
+d = np.load(path)
+same = {}
+for k in d.files:
+    a, b = d[k], np.load(folder + "/" + k + ".npy")
+    same[k] = a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+print(json.dumps({"bad": bad, "methods": methods, "same": same}))
+)";
+    INFO(label);
+    const nlohmann::json got = nlohmann::json::parse(run_python(
+        *python, fs::path(script.string() + " " + file.string() + " " + dir.path.string())));
+    CHECK(got["bad"].is_null());  // every CRC checks
+    CHECK(got["methods"] == nlohmann::json({{"ramp300.npy", 8},
+                                            {"noise300.npy", 0},
+                                            {"ramp40000.npy", 8},
+                                            {"noise40000.npy", 0}}));
+    CHECK(got["same"] ==
+          nlohmann::json(
+              {{"ramp300", true}, {"noise300", true}, {"ramp40000", true}, {"noise40000", true}}));
+    CHECK(skelarm::io::read_npz(zip, label) == members);
   }
 }
 
