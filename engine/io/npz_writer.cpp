@@ -292,8 +292,8 @@ unsigned zip_deflate_threads(std::span<const ZipMemberInput> members, unsigned c
   for (const ZipMemberInput& m : members)
     bytes += m.head.size() + m.body.size();
   const std::size_t by_size = std::max<std::size_t>(1, bytes / kZipBytesPerThread);
-  return static_cast<unsigned>(
-      std::min({by_size, members.size(), static_cast<std::size_t>(std::max(cores, 1u))}));
+  return static_cast<unsigned>(std::min({by_size, std::max<std::size_t>(members.size(), 1),
+                                         static_cast<std::size_t>(std::max(cores, 1u))}));
 }
 
 std::vector<std::uint8_t> write_zip(std::span<const ZipMemberInput> members,

@@ -22,11 +22,11 @@ using skelarm::io::NpzMember;
 
 /// The NPY members of the reach's log when it lasts `duration` seconds at 1 kHz.
 std::vector<NpzMember> reach_members(double duration) {
-  skelarm::io::Scenario s = skelarm::io::load_scenario(std::filesystem::path(SKELARM_SOURCE_DIR) /
-                                                       "scenarios" / "reach.toml");
+  skelarm::Scenario s = skelarm::io::load_scenario(std::filesystem::path(SKELARM_SOURCE_DIR) /
+                                                   "scenarios" / "reach.toml");
   s.task.duration = duration;
   s.simulator.dt = 1e-3;
-  skelarm::StateLog log = skelarm::simulate_run(skelarm::io::to_run_spec(s)).log;
+  skelarm::StateLog log = skelarm::simulate_run(skelarm::to_run_spec(s)).log;
   log.created_at = "2026-12-18T00:00:00.000000+00:00";
   return skelarm::io::read_npz(skelarm::io::write_state_log_bytes(log), "reach");
 }

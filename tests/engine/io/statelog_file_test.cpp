@@ -230,6 +230,15 @@ std::optional<std::string> python_with_numpy() {
   return std::nullopt;
 }
 
+/// python_with_numpy(), or nullopt after skipping the test (the caller then returns).
+std::optional<std::string> python_with_numpy_or_skip() {
+  auto python = python_with_numpy();
+  if (!python)
+    SKELARM_SKIP(
+        "python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
+  return python;
+}
+
 /// Run `script` with the interpreter; returns its standard output (stderr passes through).
 std::string run_python(const std::string& python, const fs::path& script) {
   const std::string cmd = python + " " + script.string();
@@ -395,12 +404,8 @@ TEST_CASE("statelog_file: writing is atomic and names the path on failure", "[io
 }
 
 TEST_CASE("statelog_file: numpy reads what we write", "[io][npz][statelog][python]") {
-  const auto python = python_with_numpy();
-  if (!python) {
-    SKELARM_SKIP(
-        "python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
-    return;
-  }
+  const auto python = python_with_numpy_or_skip();
+  if (!python) return;
   TempDir dir;
   const fs::path file = dir.path / "run.sklog.npz";
   const StateLog log = sample_log();
@@ -480,12 +485,8 @@ print(json.dumps(out))
 
 TEST_CASE("statelog_file: numpy reads stored, deflated and zip64 members bit for bit",
           "[io][npz][statelog][python]") {
-  const auto python = python_with_numpy();
-  if (!python) {
-    SKELARM_SKIP(
-        "python3 with numpy not found (set SKELARM_PYTHON): numpy interoperability skipped");
-    return;
-  }
+  const auto python = python_with_numpy_or_skip();
+  if (!python) return;
   TempDir dir;
   // A channel deflate shrinks (a ramp), one it cannot (all bit patterns), small and large.
   std::mt19937_64 rng(5);
