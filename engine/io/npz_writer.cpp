@@ -9,6 +9,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 namespace skelarm::io {
@@ -104,8 +105,14 @@ std::vector<Packed> pack_members(std::span<const ZipMemberInput> members, unsign
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t)
-    pool.emplace_back(work, t);
+  pool.reserve(threads);
+  try {
+    for (unsigned t = 1; t < threads; ++t)
+      pool.emplace_back(work, t);
+  } catch (const std::system_error&) {
+    // No thread to be had (RLIMIT_NPROC, or RLIMIT_AS too tight for its stack): the threads
+    // that started and this one share the members.
+  }
   work(0);
   for (std::thread& t : pool)
     t.join();

@@ -2,10 +2,15 @@
 // (io::read_npz), their layout checked against the zip specification (APPNOTE 4.3, 4.5), the
 // choice of stored or deflated per member, threads, zip64 records and cancelling.
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -201,4 +206,28 @@ TEST_CASE("npz_writer: threads by size, members and cores", "[io][npz]") {
 TEST_CASE("npz_writer: a name longer than a zip can hold is refused", "[io][npz]") {
   const std::vector<ZipMemberInput> long_name = {{.name = std::string(70000, 'a') + ".npy"}};
   CHECK_THROWS_AS(skelarm::io::write_zip(long_name), std::invalid_argument);
+}
+
+TEST_CASE("npz_writer: without threads to be had, this thread writes the archive", "[io][npz]") {
+  const auto in = inputs(mixed_members());
+  const Bytes expected = skelarm::io::write_zip(in, {.threads = 1});
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    // Address space for the work but not for a thread's 8 MiB stack.
+    std::size_t pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const rlim_t limit = pages * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (6u << 20);
+    const rlimit as{.rlim_cur = limit, .rlim_max = RLIM_INFINITY};
+    if (::setrlimit(RLIMIT_AS, &as) != 0) ::_exit(3);
+    try {
+      ::_exit(skelarm::io::write_zip(in, {.threads = 4}) == expected ? 0 : 1);
+    } catch (...) {
+      ::_exit(2);
+    }
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);  // 2: thread creation failed the write
 }
