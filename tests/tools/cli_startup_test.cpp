@@ -1,10 +1,11 @@
 // Start-up of the skelarm binary (issue 12, item 1): commands that draw nothing never load the
 // GL libraries (libEGL, libOSMesa and what they pull in: libGLdispatch, libglapi, the Mesa
-// driver, libLLVM), and commands that touch no log never load libzip; the commands that need
-// them load them when they draw or write. Read from the dynamic loader's own trace of every
-// object it maps (LD_DEBUG=files on stderr).
+// driver, libLLVM), and commands that read no log never load libzip (logs are written with
+// zlib alone); the commands that need them load them when they draw or read. Read from the dynamic
+// loader's own trace of every object it maps (LD_DEBUG=files on stderr).
 
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
@@ -83,7 +84,7 @@ TEST_CASE("a command that draws loads the GL backend when it draws", "[cli][star
   CHECK(dlopened);
 }
 
-TEST_CASE("libzip (and its libcrypto) is loaded only by commands that read or write a log",
+TEST_CASE("libzip (and its libcrypto) is loaded only by commands that read a log",
           "[cli][startup]") {
   const std::string reach = scenario_path("reach.toml");
   for (const std::vector<std::string>& args : {std::vector<std::string>{"--version"},
@@ -97,8 +98,17 @@ TEST_CASE("libzip (and its libcrypto) is loaded only by commands that read or wr
     CHECK(objects.count("libzip.so.4") == 0);
     CHECK(objects.count("libcrypto.so.3") == 0);
   }
+  // Writing a log needs zlib alone (engine/io/npz_writer.cpp); reading one opens libzip.
   const std::string out = skelarm::test::fresh_dir("startup_log").string();
   const auto r = run_skelarm({"run", reach, "--no-render", "--out", out}, {}, {kTrace});
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.err, Catch::Matchers::Contains("file=libzip.so.4 [0];  dynamically loaded by"));
+  CHECK(std::filesystem::exists(std::filesystem::path(out) / "run.sklog.npz"));
+  CHECK(mapped_objects(r.err).count("libzip.so.4") == 0);
+  CHECK(mapped_objects(r.err).count("libcrypto.so.3") == 0);
+  const std::string tracking_out = skelarm::test::fresh_dir("startup_log_read").string();
+  const auto read = run_skelarm(
+      {"run", scenario_path("demo_tracking.toml"), "--no-render", "--out", tracking_out}, {},
+      {kTrace});
+  CHECK(read.exit_code == 0);
+  CHECK_THAT(read.err, Catch::Matchers::Contains("file=libzip.so.4 [0];  dynamically loaded by"));
 }
