@@ -30,7 +30,8 @@ namespace {
 // the same Euler step, stays strictly off its hard stops despite the solver's tolerance.
 constexpr double kLimitMargin = 1e-6;
 
-void validate(const MpcOptions& o, int n) {
+// The options, checked for an n-joint arm.
+MpcOptions validated(MpcOptions o, int n) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("mpc: " + what); };
   if (o.horizon < 1) fail("horizon must be >= 1, got " + std::to_string(o.horizon));
   if (!(o.dt > 0) || !std::isfinite(o.dt)) fail("dt must be > 0");
@@ -47,18 +48,19 @@ void validate(const MpcOptions& o, int n) {
   if (!(o.tau_weight >= 0) || !(o.limit_weight >= 0) || !(o.endpoint_weight >= 0) ||
       !std::isfinite(o.tau_weight + o.limit_weight + o.endpoint_weight))
     fail("tau_weight, limit_weight and endpoint_weight must be finite and >= 0");
+  return o;
 }
 
 }  // namespace
 
 MpcProblem::MpcProblem(ArmModel model, MpcOptions options)
     : model_(std::move(model)),
-      options_(std::move(options)),
+      options_(validated(std::move(options), model_.dof())),
       ws_(model_),
       dws_(model_),
-      kin_(model_) {
+      kin_(model_),
+      gn_(model_.dof(), options_.horizon) {
   const int n = model_.dof(), N = options_.horizon;
-  validate(options_, n);
   // Constructed in place: copying a never-computed Eigen::LLT reads its uninitialised status.
   llt_.reserve(static_cast<std::size_t>(N));
   for (int k = 0; k < N; ++k)
@@ -313,12 +315,10 @@ bool is_usable(MpcStatus status) {
   return static_cast<int>(status) > 0 || status == MpcStatus::roundoff_limited;
 }
 
-namespace {
-
 // What the NLopt callbacks share with update(). Nothing may cross NLopt's C boundary, so a
 // failure stops the solve and is kept here: a std::exception's message or the non-finite value
 // in `failure`, any other exception in `rethrow` (rethrown once NLopt has returned).
-struct Callback {
+struct MpcNloptCallback {
   MpcProblem* problem{nullptr};
   nlopt_opt opt{nullptr};
   int evaluations{0};
@@ -327,7 +327,9 @@ struct Callback {
   bool failed() const { return !failure.empty() || rethrow; }
 };
 
-void stop_solve(Callback& cb, const char* why) {
+namespace {
+
+void stop_solve(MpcNloptCallback& cb, const char* why) {
   // An empty what() still has to count as a failure.
   if (!cb.failed()) cb.failure = *why != '\0' ? why : "an exception with an empty message";
   nlopt_force_stop(cb.opt);
@@ -335,7 +337,7 @@ void stop_solve(Callback& cb, const char* why) {
 
 // Runs `body` for a callback; a thrown exception stops the solve and keeps its cause.
 template <class Body>
-void guarded(Callback& cb, Body&& body) {
+void guarded(MpcNloptCallback& cb, Body&& body) {
   try {
     body();
   } catch (const std::exception& e) {
@@ -347,7 +349,7 @@ void guarded(Callback& cb, Body&& body) {
 }
 
 double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
-  auto* cb = static_cast<Callback*>(data);
+  auto* cb = static_cast<MpcNloptCallback*>(data);
   ++cb->evaluations;
   double J = std::numeric_limits<double>::max();
   guarded(*cb, [&] {
@@ -363,7 +365,7 @@ double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
 
 void constraints(unsigned /*m*/, double* result, unsigned /*n*/, const double* x, double* grad,
                  void* data) {
-  auto* cb = static_cast<Callback*>(data);
+  auto* cb = static_cast<MpcNloptCallback*>(data);
   guarded(*cb, [&] { cb->problem->limit_constraints(x, result, grad); });
 }
 
@@ -407,8 +409,19 @@ JointSpaceMPC::JointSpaceMPC(ArmModel model, std::shared_ptr<const JointReferenc
   nlopt_set_ftol_rel(opt, 1e-12);
   nlopt_set_maxtime(opt, 5.0);  // a guard against a hang; never reached in normal solves
   tol_.assign(static_cast<std::size_t>(2 * n * N), 1e-9);
+  // The callbacks are registered once: re-adding the constraint per solve allocates.
+  callback_ =
+      std::make_unique<MpcNloptCallback>(MpcNloptCallback{.problem = &problem_, .opt = opt});
+  nlopt_set_min_objective(opt, objective, callback_.get());
+  if (o.hard_limits)
+    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(2 * n * N), constraints,
+                                     callback_.get(), tol_.data());
+  gn_step_.assign(nu, 0.0);
+  gn_trial_.assign(nu, 0.0);
   violation_.assign(tol_.size(), 0.0);
 }
+
+JointSpaceMPC::~JointSpaceMPC() = default;
 
 void JointSpaceMPC::reset(double /*t*/, const RobotState& /*state*/) {
   std::fill(u_.begin(), u_.end(), 0.0);
@@ -426,7 +439,7 @@ void JointSpaceMPC::shift_solution() {
 
 void JointSpaceMPC::update(double t, const RobotState& state) {
   const MpcOptions& o = problem_.options();
-  const int n = problem_.dof(), N = o.horizon;
+  const int N = o.horizon;
   // Reference over the horizon at t + k·Δt, k = 0..N.
   for (int k = 0; k <= N; ++k) {
     const double tk = t + k * o.dt;
@@ -442,24 +455,44 @@ void JointSpaceMPC::update(double t, const RobotState& state) {
       u_[j] = std::clamp(u_[j], lb_[j], ub_[j]);
   u_prev_ = u_;
 
-  nlopt_opt opt = opt_.get();
-  Callback cb{.problem = &problem_, .opt = opt};
-  nlopt_set_min_objective(opt, objective, &cb);
-  if (o.hard_limits) {
-    nlopt_remove_inequality_constraints(opt);
-    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(2 * n * N), constraints, &cb,
-                                     tol_.data());
-  }
-  double J = 0;
+  // Gauss–Newton first (it converges in two or three rollouts from the shifted solution);
+  // NLopt from the same start when it cannot finish (hard limits, a bound in the way, a failure).
   const auto start = std::chrono::steady_clock::now();
-  const nlopt_result r = nlopt_optimize(opt, u_.data(), &J);
+  GaussNewtonOutcome gauss_newton{};
+  if (!o.hard_limits) {
+    try {
+      gauss_newton =
+          solve_gauss_newton(problem_, u_, lb_, ub_, 3 * o.max_iter, gn_step_, gn_trial_);
+    } catch (const std::exception&) {
+      gauss_newton.usable = false;  // NLopt repeats the solve and keeps the cause
+    }
+  }
+  int code = static_cast<int>(gauss_newton.status);
+  std::string failure;
+  int evaluations = gauss_newton.evaluations;
+  if (!gauss_newton.usable) {
+    u_ = u_prev_;
+    code = solve_with_nlopt(failure, evaluations);
+  }
   const auto stop = std::chrono::steady_clock::now();
-  if (cb.rethrow) std::rethrow_exception(cb.rethrow);
   ++solves_;
   info_ = {};
   info_.solve_time = std::chrono::duration<double>(stop - start).count();
-  info_.evaluations = cb.evaluations;
-  record_outcome(static_cast<int>(r), cb.failure);
+  info_.evaluations = evaluations;
+  record_outcome(code, failure);
+}
+
+int JointSpaceMPC::solve_with_nlopt(std::string& failure, int& evaluations) {
+  MpcNloptCallback& cb = *callback_;
+  cb.evaluations = 0;
+  cb.failure.clear();
+  cb.rethrow = nullptr;
+  double J = 0;
+  const nlopt_result r = nlopt_optimize(opt_.get(), u_.data(), &J);
+  if (cb.rethrow) std::rethrow_exception(cb.rethrow);
+  evaluations += cb.evaluations;
+  failure = cb.failure;
+  return static_cast<int>(r);
 }
 
 // Status, fallback, applied cost and (hard_limits) violation of the solve that just ended.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/control/controllers.hpp"
+#include "engine/control/mpc_gauss_newton.hpp"
 #include "engine/model/dynamics.hpp"
 #include "engine/model/dynamics_derivatives.hpp"
 #include "engine/plan/reference.hpp"
@@ -17,6 +18,8 @@
 struct nlopt_opt_s;  // NLopt's optimiser (nlopt.h's nlopt_opt is a pointer to it)
 
 namespace skelarm {
+
+struct MpcNloptCallback;  // what NLopt's callbacks share with JointSpaceMPC (mpc.cpp)
 
 /// Outcome of one MPC solve. The values are NLopt's result codes, which the `mpc_status` log
 /// channel records; `not_solved` (0) is the state before the first solve.
@@ -99,12 +102,22 @@ class MpcProblem {
   /// c = [q_k − q_max; q_min − q_k] (2·n·N values, <= 0 when feasible) with their gradient
   /// (row-major, (2nN)×(nN)) when grad != nullptr.
   void limit_constraints(const double* u, double* c, double* grad);
+  /// The Gauss–Newton step at u (n·N values into `step`): the minimiser of the cost's quadratic
+  /// model on the rollout linearised at u (each squared residual's Gauss–Newton curvature, exact
+  /// gradient), by a Riccati recursion over the horizon; `predicted_decrease` (>= 0) is the
+  /// model's decrease of the cost. False when the rollout fails or the model's torque curvature
+  /// is not positive definite (tau_weight = 0 with a rank-deficient prediction).
+  bool gauss_newton_step(const double* u, double* step, double* predicted_decrease);
   /// Predicted states of the last rollout: q_k, q̇_k as columns k = 0..N.
   const Eigen::MatrixXd& predicted_q() const { return q_; }
   const Eigen::MatrixXd& predicted_dq() const { return dq_; }
 
  private:
   bool rollout(const double* u);
+  /// Adds stage k's cost gradient (2n, over q_k, q̇_k) and Gauss–Newton Hessian to gz, hzz.
+  void add_stage_model(int k, Eigen::VectorXd& gz, Eigen::MatrixXd& hzz);
+  /// Fills gn_.fz[k], gn_.fu[k] from the last rollout.
+  void linearise_step(int k);
   ArmModel model_;
   MpcOptions options_;
   Workspace ws_;
@@ -122,11 +135,14 @@ class MpcProblem {
   Eigen::MatrixXd sens_, sens_next_;                 // 2n×nN forward sensitivities
   Eigen::Matrix2Xd jac_;
   std::vector<double> last_u_;
+  GaussNewtonWorkspace gn_;
 };
 
 /// Joint-space MPC tracker. Per control step (update): sample q_r, q̇_r at t + k·dt, optimise
-/// τ_0..τ_{N−1} from the shifted previous solution with NLopt L-BFGS (SLSQP with hard_limits),
-/// apply τ_0. max_iter bounds the cost evaluations at 3·max_iter (NLopt counts evaluations, not
+/// τ_0..τ_{N−1} from the shifted previous solution by Gauss–Newton steps (solve_gauss_newton),
+/// apply τ_0. With hard_limits, or when Gauss–Newton cannot finish (a torque bound in the way, a
+/// failed rollout), NLopt solves from the same start instead: L-BFGS (SLSQP with hard_limits).
+/// max_iter bounds the cost evaluations at 3·max_iter (NLopt counts evaluations, not
 /// iterations); a failed solve falls back to the shifted previous solution and is counted.
 class JointSpaceMPC final : public TrackingController {
  public:
@@ -135,6 +151,7 @@ class JointSpaceMPC final : public TrackingController {
                 std::shared_ptr<const TaskReference> task = nullptr);
   JointSpaceMPC(const JointSpaceMPC&) = delete;
   JointSpaceMPC& operator=(const JointSpaceMPC&) = delete;
+  ~JointSpaceMPC() override;
 
   /// "JointSpaceMPC".
   std::string name() const override { return "JointSpaceMPC"; }
@@ -159,10 +176,14 @@ class JointSpaceMPC final : public TrackingController {
   };
   void shift_solution();
   void record_outcome(int nlopt_code, const std::string& failure);
+  /// NLopt's solve from u_; returns its result code, keeps a failure's cause in `failure` and
+  /// adds its cost evaluations to `evaluations`.
+  int solve_with_nlopt(std::string& failure, int& evaluations);
   MpcProblem problem_;
   std::shared_ptr<const TaskReference> task_;
   std::unique_ptr<nlopt_opt_s, OptimiserDeleter> opt_;
-  std::vector<double> u_, u_prev_, lb_, ub_, tol_, violation_;
+  std::unique_ptr<MpcNloptCallback> callback_;
+  std::vector<double> u_, u_prev_, lb_, ub_, tol_, violation_, gn_step_, gn_trial_;
   Eigen::MatrixXd q_ref_h_, dq_ref_h_;
   Eigen::Matrix2Xd p_ref_h_;
   Eigen::VectorXd qk_, dqk_, ddqk_;

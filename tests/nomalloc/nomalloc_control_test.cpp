@@ -92,10 +92,15 @@ double allocations_per_step(const skelarm::ArmModel& arm, const ControllerFactor
   return static_cast<double>(long_run - short_run) / 200.0;
 }
 
-skelarm::MpcOptions mpc_options(int n, bool endpoint) {
+// The MPC variants: Gauss-Newton solves (plain, with the endpoint term) and NLopt's SLSQP ones
+// (hard limits).
+enum class MpcVariant { plain, endpoint, hard_limits };
+
+skelarm::MpcOptions mpc_options(int n, MpcVariant variant) {
   skelarm::MpcOptions o = skelarm::default_mpc_options(n, 0.002);
   o.max_iter = 5;
-  if (endpoint) o.endpoint_weight = 10.0;
+  if (variant == MpcVariant::endpoint) o.endpoint_weight = 10.0;
+  if (variant == MpcVariant::hard_limits) o.hard_limits = true;
   return o;
 }
 
@@ -155,8 +160,8 @@ TEST_CASE("simulate_controlled with MPC allocates nothing per step outside NLopt
     // kinematics of the joint reference.
     const auto task = std::make_shared<skelarm::ForwardKinematicsTaskReference>(arm, reference);
     keep(task->sample(0.0));  // this thread's first sample sizes its scratch
-    for (bool endpoint : {false, true}) {
-      const skelarm::MpcOptions o = mpc_options(n, endpoint);
+    for (MpcVariant variant : {MpcVariant::plain, MpcVariant::endpoint, MpcVariant::hard_limits}) {
+      const skelarm::MpcOptions o = mpc_options(n, variant);
       const ControllerFactory make = [&] {
         return std::make_unique<skelarm::JointSpaceMPC>(arm, reference, o, task);
       };
@@ -165,10 +170,14 @@ TEST_CASE("simulate_controlled with MPC allocates nothing per step outside NLopt
       const long nlopt_short = g_nlopt_allocations - nlopt_before;
       const long long_run = run_allocations(arm, make, 300);
       const long nlopt_long = g_nlopt_allocations - nlopt_before - nlopt_short;
-      INFO("n = " << n << (endpoint ? ", endpoint weight" : "") << ": " << short_run << " / "
+      INFO("n = " << n << ", variant " << static_cast<int>(variant) << ": " << short_run << " / "
                   << long_run << " allocations in 100 / 300 steps, of them NLopt's " << nlopt_short
                   << " / " << nlopt_long);
-      CHECK(nlopt_long > nlopt_short);  // the wrapper sees the solves
+      // The wrapper sees NLopt's solves; the Gauss-Newton ones do not call NLopt at all.
+      if (variant == MpcVariant::hard_limits)
+        CHECK(nlopt_long > nlopt_short);
+      else
+        CHECK(nlopt_long == 0);
       CHECK((long_run - nlopt_long) - (short_run - nlopt_short) == 0);
     }
   }

@@ -287,3 +287,135 @@ TEST_CASE("hard_limits keeps the arm off a stop that the soft penalty hits", "[m
   CHECK(highest < links[1].q_max);
   CHECK(highest > links[1].q_max - 0.01);  // it does go as far as it may
 }
+
+namespace {
+
+// A problem like the gradient test's: random arm (gravity, limit and endpoint terms by variant)
+// near a limit, random references, random torques in u.
+MpcProblem random_problem(int n, int variant, std::mt19937_64& rng, std::vector<double>& u) {
+  const ArmModel arm = test::random_arm(n, rng, true).with_gravity({0, variant == 2 ? -9.81 : 0});
+  MpcOptions o = default_mpc_options(n, 0.02);
+  o.horizon = 5;
+  o.limit_weight = variant == 2 ? 100.0 : 0.0;
+  o.endpoint_weight = variant >= 1 ? 30.0 : 0.0;
+  MpcProblem problem(arm, o);
+  const RobotState s{arm.q_max() - Eigen::VectorXd::Constant(n, 0.01),
+                     Eigen::VectorXd::Constant(n, 2.0)};
+  problem.set_problem(s, Eigen::MatrixXd::Random(n, o.horizon + 1) * 0.5,
+                      Eigen::MatrixXd::Random(n, o.horizon + 1),
+                      Eigen::Matrix2Xd::Random(2, o.horizon + 1));
+  u.resize(static_cast<std::size_t>(n * o.horizon));
+  for (double& x : u)
+    x = std::uniform_real_distribution<double>(-2, 2)(rng);
+  return problem;
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    s += a[i] * b[i];
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Gauss-Newton step descends along the adjoint gradient as its model predicts",
+          "[mpc][gauss_newton]") {
+  // At the minimiser δ of the model J + gᵀδ + ½δᵀHδ, gᵀδ = −δᵀHδ = −2·(predicted decrease):
+  // true only if the Riccati recursion's gradient is the adjoint's and δ is the model's minimiser.
+  std::mt19937_64 rng(23);
+  for (int n : {1, 2, 4, 7}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      std::vector<double> u;
+      MpcProblem problem = random_problem(n, variant, rng, u);
+      std::vector<double> grad(u.size()), step(u.size());
+      REQUIRE(std::isfinite(problem.cost(u.data(), grad.data())));
+      double predicted = -1;
+      REQUIRE(problem.gauss_newton_step(u.data(), step.data(), &predicted));
+      INFO("links " << n << ", variant " << variant);
+      CHECK(predicted > 0);
+      CHECK_THAT(dot(grad, step), WithinRel(-2.0 * predicted, 1e-8));
+    }
+  }
+}
+
+TEST_CASE("Gauss-Newton step on linear dynamics lands on the minimiser", "[mpc][gauss_newton]") {
+  // One link without gravity: H is constant and the bias zero, so the rollout is linear in τ and
+  // the cost exactly quadratic; one step reaches its minimiser, where the gradient vanishes.
+  std::mt19937_64 rng(3);
+  const ArmModel arm = test::random_arm(1, rng, false);
+  MpcOptions o = default_mpc_options(1, 0.02);
+  o.horizon = 8;
+  MpcProblem problem(arm, o);
+  problem.set_problem({Eigen::VectorXd::Constant(1, 0.3), Eigen::VectorXd::Constant(1, -1.0)},
+                      Eigen::MatrixXd::Random(1, 9), Eigen::MatrixXd::Random(1, 9), {});
+  std::vector<double> u(8, 0.5), grad(8), step(8);
+  problem.cost(u.data(), grad.data());
+  const double initial_gradient = std::sqrt(dot(grad, grad));
+  double predicted = 0;
+  REQUIRE(problem.gauss_newton_step(u.data(), step.data(), &predicted));
+  for (std::size_t j = 0; j < u.size(); ++j)
+    u[j] += step[j];
+  problem.cost(u.data(), grad.data());
+  CHECK(std::sqrt(dot(grad, grad)) < 1e-9 * initial_gradient);
+}
+
+TEST_CASE("Gauss-Newton solve converges to a stationary point", "[mpc][gauss_newton]") {
+  std::mt19937_64 rng(31);
+  for (int n : {2, 4}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      std::vector<double> u;
+      MpcProblem problem = random_problem(n, variant, rng, u);
+      std::vector<double> grad(u.size()), step(u.size()), trial(u.size());
+      const double initial_cost = problem.cost(u.data(), grad.data());
+      const double initial_gradient = std::sqrt(dot(grad, grad));
+      const GaussNewtonOutcome out = solve_gauss_newton(problem, u, {}, {}, 60, step, trial);
+      INFO("links " << n << ", variant " << variant << ", " << out.evaluations << " evaluations");
+      REQUIRE(out.usable);
+      CHECK(out.status == MpcStatus::ftol_reached);
+      const double cost = problem.cost(u.data(), grad.data());
+      CHECK(cost < initial_cost);
+      CHECK(std::sqrt(dot(grad, grad)) < 1e-4 * initial_gradient);
+    }
+  }
+}
+
+TEST_CASE("Gauss-Newton solve gives up when a step leaves the torque bounds",
+          "[mpc][gauss_newton]") {
+  std::mt19937_64 rng(31);
+  std::vector<double> u;
+  MpcProblem problem = random_problem(2, 0, rng, u);
+  std::fill(u.begin(), u.end(), 0.0);
+  const std::vector<double> lower(u.size(), -1e-3), upper(u.size(), 1e-3);
+  std::vector<double> step(u.size()), trial(u.size());
+  const GaussNewtonOutcome out = solve_gauss_newton(problem, u, lower, upper, 60, step, trial);
+  CHECK_FALSE(out.usable);
+  CHECK(std::all_of(u.begin(), u.end(), [](double x) { return x == 0.0; }));
+}
+
+TEST_CASE("MPC reach converges in two or three evaluations per solve, repeatably",
+          "[mpc][gauss_newton]") {
+  const ArmModel arm = default_two_link_arm();
+  const RobotState start{Eigen::Vector2d(0.6, 1.0), Eigen::Vector2d::Zero()};
+  auto reference = std::make_shared<PointToPointJointReference>(start.q, Eigen::Vector2d(0.2, 1.4),
+                                                                1.0, Schedule::minimum_jerk);
+  ControlledOptions so;
+  so.duration = 1.0;
+  so.dt = 0.002;
+  const MpcOptions o = default_mpc_options(2, so.dt);
+  JointSpaceMPC first(arm, reference, o), second(arm, reference, o);
+  const ControlledRun a = simulate_controlled(arm, start, first, so);
+  const ControlledRun b = simulate_controlled(arm, start, second, so);
+  REQUIRE(a.status == RunStatus::ok);
+  const int evaluations = a.log.index("mpc_evaluations");
+  const int status = a.log.index("mpc_status");
+  const int q = a.log.index("q"), tau = a.log.index("tau");
+  for (std::size_t k = 0; k < a.log.frames(); ++k) {
+    INFO("frame " << k);
+    REQUIRE(a.log.at(evaluations, k)[0] <= 3.0);
+    REQUIRE(a.log.at(status, k)[0] == static_cast<double>(MpcStatus::ftol_reached));
+    REQUIRE(a.log.at(q, k) == b.log.at(q, k));
+    REQUIRE(a.log.at(tau, k) == b.log.at(tau, k));
+  }
+  CHECK(first.fallbacks() == 0);
+}
