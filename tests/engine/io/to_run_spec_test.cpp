@@ -217,8 +217,8 @@ TEST_CASE("every example scenario gives the log it gave before the RunSpec", "[i
       {"joint_reach", 1001, 0xd9355a1f368a6676ULL},
       {"model_error", 1001, 0x5d50a9d1d6a7db91ULL},
       {"mpc_hard_limits", 151, 0xf7349be837d85724ULL},
-      {"mpc_reach", 201, 0x8807866b9df41cc8ULL},
-      {"mpc_soft_limits", 151, 0xd384037ebed7f1cdULL},
+      {"mpc_reach", 201, 0x90bae5e4da558d51ULL},        // Gauss-Newton MPC solver (issue 12)
+      {"mpc_soft_limits", 151, 0x1189e67179fafdb5ULL},  // Gauss-Newton MPC solver
       {"multi_target", 1001, 0x10c785c1ef84f279ULL},
       {"reach", 1001, 0xbd5c51e1b4e4c34fULL},
       {"reach_4dof", 2501, 0xd93f666ded0f3f2dULL},
