@@ -126,7 +126,9 @@ int list_runs(const io::Sweep& w, const SweepArgs& a, const Shard& s) {
 struct ShardResult {
   std::vector<io::SweepRun> runs;
   std::vector<int> codes;
-  std::vector<bool> passed;
+  // One byte per run, not std::vector<bool>: the pool's jobs set their own entries at the same
+  // time, and neighbouring bits of a vector<bool> share a word (a data race, lost updates).
+  std::vector<char> passed;
   std::vector<std::string> errors;
   bool interrupted{false};
 };
