@@ -2,13 +2,15 @@
 # The batch of every example scenario and a sweep shard, --jobs 2 with pictures, under
 # ThreadSanitizer (.ci/tsan.cmake, .ci/tsan.supp). Fails when TSan reports anything that the
 # suppressions do not cover. Slow (minutes): a nightly or manual CI stage, not a ctest.
+# SKELARM_TSAN_ALL=OFF instruments only the job code (a quicker build; see .ci/tsan.cmake).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$PWD
 build=${SKELARM_TSAN_BUILD:-build-tsan}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKELARM_BUILD_BENCH=OFF \
   -DSKELARM_BUILD_NOMALLOC=OFF -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
-  -DCMAKE_PROJECT_INCLUDE="$src/.ci/tsan.cmake" > /dev/null
+  -DCMAKE_PROJECT_INCLUDE="$src/.ci/tsan.cmake" -DSKELARM_TSAN_ALL="${SKELARM_TSAN_ALL:-ON}" \
+  > /dev/null
 cmake --build "$build" -j2 --target skelarm
 bin=$PWD/$build/tools/skelarm
 work=$(mktemp -d)

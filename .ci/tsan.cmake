@@ -7,7 +7,7 @@
 # (they run before the pool starts), scene and report keep their Release flags, so their objects
 # come out of ccache and the build takes minutes, not an hour. A data race is seen only when both
 # sides are instrumented, and a function-local static initialised in uninstrumented code shows as
-# a false race (hence scene's run_plots.cpp below). SKELARM_TSAN_ALL=ON instruments everything.
+# a false race (hence run_plots.cpp and html.cpp below). SKELARM_TSAN_ALL=ON instruments everything.
 option(SKELARM_TSAN_ALL "instrument every skelarm target, not only the job code" OFF)
 function(skelarm_tsan_targets)
   set(opts -fsanitize=thread -O1 -g1 -fno-omit-frame-pointer)
@@ -29,10 +29,13 @@ function(skelarm_tsan_targets)
     set_source_files_properties(${CMAKE_SOURCE_DIR}/tools/${f}.cpp
                                 DIRECTORY ${CMAKE_SOURCE_DIR}/tools PROPERTIES COMPILE_OPTIONS "${opts}")
   endforeach()
-  # run_plot_files' function-local static is read by render_run: instrumented, so that TSan sees
-  # its initialisation guard (uninstrumented, the inlined guard check shows as a false race).
+  # Function-local statics read by every job (run_plot_files, list_plots' ranking): instrumented,
+  # so that TSan sees their initialisation guard (uninstrumented, the inlined guard check shows
+  # as a false race).
   set_source_files_properties(${CMAKE_SOURCE_DIR}/render/scene/run_plots.cpp
                               DIRECTORY ${CMAKE_SOURCE_DIR}/render/scene PROPERTIES COMPILE_OPTIONS "${opts}")
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/report/html.cpp
+                              DIRECTORY ${CMAKE_SOURCE_DIR}/report PROPERTIES COMPILE_OPTIONS "${opts}")
   target_compile_options(skelarm_render PRIVATE ${opts})
 endfunction()
 cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL skelarm_tsan_targets)
