@@ -26,10 +26,11 @@ using detail::GlContext;
 using detail::GlFunctions;
 using Clock = std::chrono::steady_clock;
 
-// MSAA samples asked for. 4 is llvmpipe's only multisample count (GL_MAX_SAMPLES = 4). On
-// llvmpipe it makes a typical 640×480 frame cost ~3.7-6 ms instead of ~0.9 ms (draw + read-back,
-// BM_CanvasDraw), mostly in the resolve blit; $SKELARM_MSAA_SAMPLES=1 turns it off.
-constexpr int kDefaultSamples = 4;
+// MSAA samples asked for: none, since the tessellation antialiases analytically (a one-pixel
+// coverage band on every edge, tessellate.hpp), which is closer to the exact coverage than 4×
+// MSAA and costs no resolve blit (on llvmpipe 4× MSAA made a 640×480 frame ~3.7-6 ms instead of
+// ~0.9 ms, BM_CanvasDraw). $SKELARM_MSAA_SAMPLES=4 still adds multisampling on top.
+constexpr int kDefaultSamples = 1;
 
 int wanted_samples() {
   const char* env = std::getenv("SKELARM_MSAA_SAMPLES");

@@ -4,6 +4,12 @@
 /// Shapes are built without self-overlap where that is cheap (a capsule is a rectangle plus two
 /// half-disk fans, a join is only the outer wedge), which lets tests compare triangle areas
 /// with analytic areas.
+///
+/// Antialiasing is analytic and CPU-side: every outer edge of a shape gets a band from
+/// kFeatherPx inside to kFeatherPx outside it whose vertex alpha falls from the shape's
+/// coverage to 0, so the blended pixel is the box-filtered coverage of the edge (exact for a
+/// straight edge through the pixel along an axis, within 0.06 at any slope). Edges inside a
+/// shape (a capsule's rectangle against its caps) get no band, so nothing is blended twice.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,8 +45,13 @@ inline constexpr double kCircleTolerancePx = 0.1;
 /// (at least 8, at most 512).
 int circle_segments(double radius_px);
 
-/// Centre-line error (px) allowed when dropping polyline vertices: far below what 4× MSAA
-/// resolves, and it turns a 1000-point trail with sub-pixel steps into a few dozen segments.
+/// Half-width (px) of the antialiasing band around every outer edge: coverage ramps from 1 at
+/// kFeatherPx inside the edge to 0 at kFeatherPx outside (a one-pixel box filter).
+inline constexpr double kFeatherPx = 0.5;
+
+/// Centre-line error (px) allowed when dropping polyline vertices: far below what the
+/// one-pixel antialiasing band resolves, and it turns a 1000-point trail with sub-pixel steps into
+/// a few dozen segments.
 inline constexpr double kSimplifyPx = 0.05;
 
 /// Copy `points` without repeats and without vertices whose removal moves the line by less
@@ -70,8 +81,10 @@ class Tessellator {
  public:
   explicit Tessellator(Mesh& mesh) : mesh_(mesh) {}
 
-  /// A solid triangle.
+  /// A solid triangle (no antialiasing band: a building block).
   void triangle(Vec2 a, Vec2 b, Vec2 c, Color color);
+  /// A triangle with an antialiasing band on its three edges.
+  void feathered_triangle(Vec2 a, Vec2 b, Vec2 c, Color color);
   /// A thick polyline, round caps and round joins, optionally closed and dashed (px).
   void polyline(std::span<const Vec2> points, double width_px, Color color, bool closed = false,
                 double dash_px = 0.0, double gap_px = 0.0);
@@ -93,6 +106,24 @@ class Tessellator {
   void open_stroke(std::span<const Vec2> points, double radius, Color color, bool closed);
   void fan(Vec2 center, double radius, double start_angle, double sweep, int segments, Color color);
   void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color);
+  // A triangle whose vertices carry their own alpha (coverage).
+  void shaded(Vec2 a, std::uint8_t alpha_a, Vec2 b, std::uint8_t alpha_b, Vec2 c,
+              std::uint8_t alpha_c, Color color);
+  // The quad a0 a1 b1 b0 between the edge a0–a1 (alpha_a) and the edge b0–b1 (alpha_b).
+  void band(Vec2 a0, Vec2 a1, std::uint8_t alpha_a, Vec2 b0, Vec2 b1, std::uint8_t alpha_b,
+            Color color);
+  // A disk sector of `radius` from the unit direction `from` through `sweep` rad to `to`, with
+  // the antialiasing band on its arc (not on its two radii).
+  void round_sector(Vec2 center, double radius, Vec2 from, Vec2 to, double sweep, int segments,
+                    Color color);
+  // A stroke segment a–b of half-width r (unit normal n): interior and a band on both sides,
+  // none at the ends (the caps and joins continue it).
+  void stroke_segment(Vec2 a, Vec2 b, Vec2 n, double r, Color color);
+  // Bands between the box lo–hi grown by outer_grow and by inner_grow (px, negative shrinks).
+  void rect_frame(Vec2 lo, Vec2 hi, double outer_grow, std::uint8_t outer_alpha, double inner_grow,
+                  std::uint8_t inner_alpha, Color color);
+  // An axis-aligned box with the antialiasing band on its four sides.
+  void filled_rect(Vec2 lo, Vec2 hi, Color color);
 
   Mesh& mesh_;
   std::vector<Vec2> mapped_;  // world points of the current item mapped to pixels
@@ -102,5 +133,8 @@ class Tessellator {
 
 /// Sum of the triangles' areas (px²), for tests.
 double mesh_area(const Mesh& mesh);
+/// Sum of the triangles' areas weighted by their mean vertex alpha (px² of full coverage):
+/// what the mesh paints, antialiasing bands included, for tests.
+double mesh_coverage(const Mesh& mesh);
 
 }  // namespace skelarm::render

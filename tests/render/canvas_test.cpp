@@ -8,11 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -30,8 +32,8 @@ using namespace skelarm::render;
 
 namespace {
 
-// A fully covered pixel resolves to its colour exactly; allow for one rounding step of the
-// MSAA resolve anyway.
+// A fully covered pixel is drawn in its colour exactly; allow for one rounding step of the
+// blending anyway.
 constexpr int kColorTol = 1;
 constexpr Color kBg{250, 248, 240};
 constexpr Color kRed{220, 20, 30};
@@ -167,7 +169,9 @@ TEST_CASE("canvas: background, thick line, round caps, disk, ring", "[render_cor
     CHECK_PIXEL(img, 210, 170, kRed);  // ring, on its radius
     CHECK_PIXEL(img, 250, 209, kRed);
     CHECK_PIXEL(img, 250, 170, kBg);  // ring centre
-    CHECK_PIXEL(img, 250, 133, kBg);  // inside the stroke's inner edge (37 px)
+    // Inside the stroke's inner edge (37 px), a pixel clear of its antialiasing band (which
+    // reaches ½ px past the edge, ±0.05 px for the circle's polygon).
+    CHECK_PIXEL(img, 250, 134, kBg);
     CHECK(canvas->timings().images == 1);
     CHECK(canvas->timings().draw > 0.0);
   }
@@ -219,11 +223,11 @@ TEST_CASE("canvas: dashes leave gaps, later items cover earlier ones", "[render_
   }
 }
 
-TEST_CASE("canvas: multisampling gives intermediate colours on a diagonal edge",
+TEST_CASE("canvas: antialiasing gives intermediate colours on a diagonal edge",
           "[render_core][canvas]") {
   for (const auto& [b, canvas] : open_backends()) {
-    INFO("samples " << canvas->samples());
-    CHECK(canvas->samples() >= 4);
+    // The coverage bands antialias; multisampling is only an opt-in.
+    CHECK(canvas->samples() == 1);
     Scene s = blank();
     s.background = colors::white;
     s.add(line_px({{20, 20}, {300, 200}}, 12.0, colors::black));
@@ -236,6 +240,127 @@ TEST_CASE("canvas: multisampling gives intermediate colours on a diagonal edge",
     }
     // The row crosses two slanted edges; each blends over at least one pixel.
     CHECK(intermediate >= 2);
+  }
+}
+
+namespace {
+
+// Exact coverage of pixel (x, y), the square [x, x+1] × [y, y+1], by a shape given as an
+// inside test, from 16 × 16 samples (error ≤ 1/256 per sample row on a straight edge).
+template <class Inside>
+double exact_coverage(int x, int y, Inside inside) {
+  constexpr int kSub = 16;
+  int in = 0;
+  for (int j = 0; j < kSub; ++j)
+    for (int i = 0; i < kSub; ++i)
+      in += inside(x + (i + 0.5) / kSub, y + (j + 0.5) / kSub) ? 1 : 0;
+  return static_cast<double>(in) / (kSub * kSub);
+}
+
+// How far a black-on-white picture's pixels are from the exact coverage of its shape, over
+// the pixels of its edge (partly covered, or drawn as partly covered).
+struct EdgeError {
+  double mean{0.0}, max{0.0};
+  int pixels{0};
+};
+
+template <class Inside>
+EdgeError edge_error(const Image& img, Inside inside) {
+  EdgeError e;
+  double sum = 0.0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const double cov = exact_coverage(x, y, inside);
+      const double drawn = 1.0 - img.at(x, y).r / 255.0;
+      if ((cov <= 0.0 || cov >= 1.0) && (drawn <= 0.0 || drawn >= 1.0) && cov == drawn) continue;
+      const double err = std::abs(drawn - cov);
+      sum += err;
+      e.max = std::max(e.max, err);
+      ++e.pixels;
+    }
+  e.mean = e.pixels > 0 ? sum / e.pixels : 0.0;
+  return e;
+}
+
+// A disk and a slanted capsule at sub-pixel positions, black on white, with inside tests.
+struct EdgeScene {
+  Scene scene;
+  std::function<bool(double, double)> inside;
+};
+
+std::vector<EdgeScene> edge_scenes() {
+  constexpr Vec2 c{160.37, 120.21};
+  constexpr double r = 50.3;
+  constexpr Vec2 a{20.3, 40.6}, b{300.2, 190.9};
+  constexpr double half = 4.6;
+  Scene disk = blank();
+  disk.background = colors::white;
+  disk.add(Disk{c, r, colors::black, Space::pixel});
+  Scene line = blank();
+  line.background = colors::white;
+  line.add(line_px({a, b}, 2 * half, colors::black));
+  auto in_disk = [=](double x, double y) { return std::hypot(x - c.x, y - c.y) <= r; };
+  auto in_capsule = [=](double x, double y) {
+    const double abx = b.x - a.x, aby = b.y - a.y;
+    const double t =
+        std::clamp(((x - a.x) * abx + (y - a.y) * aby) / (abx * abx + aby * aby), 0.0, 1.0);
+    return std::hypot(x - a.x - t * abx, y - a.y - t * aby) <= half;
+  };
+  return {{disk, in_disk}, {line, in_capsule}};
+}
+
+}  // namespace
+
+TEST_CASE("canvas: edges are closer to the exact coverage than 4x MSAA, and monotone",
+          "[render_core][canvas]") {
+  auto canvas = open_any();
+  if (!canvas) return;
+  ::setenv("SKELARM_MSAA_SAMPLES", "4", 1);
+  std::unique_ptr<Canvas> msaa;
+  try {
+    msaa = std::make_unique<Canvas>(Backend::automatic, 320, 240);
+  } catch (...) {
+    ::unsetenv("SKELARM_MSAA_SAMPLES");
+    throw;
+  }
+  ::unsetenv("SKELARM_MSAA_SAMPLES");
+  REQUIRE(canvas->samples() == 1);
+  for (const EdgeScene& edge : edge_scenes()) {
+    Image img, ref;
+    canvas->draw(edge.scene, img);
+    msaa->draw(edge.scene, ref);
+    const EdgeError mine = edge_error(img, edge.inside);
+    const EdgeError multi = edge_error(ref, edge.inside);
+    INFO("coverage bands: mean " << mine.mean << " max " << mine.max << " over " << mine.pixels
+                                 << " px; " << msaa->samples() << "x MSAA: mean " << multi.mean
+                                 << " max " << multi.max << " over " << multi.pixels << " px");
+    // A one-pixel box filter's ramp is exact along the axes and off by < 0.05 at 45°, and a
+    // round edge's polygon adds ±0.05 px (measured: disk mean 0.029 max 0.087, line 0.019 and
+    // 0.068; 4× MSAA 0.039 / 0.136 and 0.034 / 0.121).
+    CHECK(mine.mean <= 0.035);
+    CHECK(mine.max <= 0.1);
+    if (msaa->samples() >= 4) {
+      CHECK(mine.mean <= multi.mean);
+      CHECK(mine.max <= multi.max);
+    } else {
+      WARN("no 4x MSAA here (" << msaa->samples() << " samples): compared with the bounds only");
+    }
+  }
+  // No jaggies: across the slanted line every row darkens steadily to the core and lightens
+  // steadily after it.
+  Image img;
+  canvas->draw(edge_scenes()[1].scene, img);
+  for (int y = 60; y < 180; ++y) {
+    int darkest = 0;
+    for (int x = 0; x < img.width; ++x)
+      if (img.at(x, y).r < img.at(darkest, y).r) darkest = x;
+    bool monotone = true;
+    for (int x = 1; x <= darkest; ++x)
+      monotone = monotone && img.at(x, y).r <= img.at(x - 1, y).r;
+    for (int x = darkest + 1; x < img.width; ++x)
+      monotone = monotone && img.at(x, y).r >= img.at(x - 1, y).r;
+    INFO("row " << y);
+    CHECK(monotone);
   }
 }
 

@@ -1,5 +1,6 @@
-// Tests of render/scene/tessellate.cpp: triangle areas against analytic areas, dash lengths,
-// world-to-pixel mapping, polyline simplification.
+// Tests of render/scene/tessellate.cpp: painted areas (triangle area × vertex alpha, the
+// antialiasing bands included) against analytic areas, dash lengths, world-to-pixel mapping,
+// polyline simplification.
 
 #include "render/scene/tessellate.hpp"
 
@@ -28,6 +29,18 @@ constexpr double kFloatAreaAbs = 1e-2;
 double round_deficit(double radius) {
   return 2 * kPi * radius * skelarm::render::kCircleTolerancePx;
 }
+// The antialiasing band of a round edge: linear coverage from r − ½ to r + ½ paints
+// θ/24 px² more than the sector of angle θ it stands for (a convex edge; a concave one as
+// much less), so a full disk paints πr² + π/12.
+double round_band_excess(double turn_rad) {
+  return turn_rad / 24.0;
+}
+// Painted area tolerance for a shape with round edges of radius ≤ r: the inscribed polygons
+// (drawn at r + ½, the band's outer edge) and 8-bit vertex alpha.
+double painted_tol(double radius) {
+  return round_deficit(radius + skelarm::render::kFeatherPx) + 1e-2;
+}
+using skelarm::render::mesh_coverage;
 
 double dash_length(const Dashes& d, std::size_t k) {
   const auto pts = d.dash(k);
@@ -48,27 +61,44 @@ TEST_CASE("circle segment count keeps a 100 px disk round", "[render_core][tesse
     CHECK(r * (1.0 - std::cos(kPi / n)) <= skelarm::render::kCircleTolerancePx + 1e-12);
     Mesh mesh;
     Tessellator(mesh).disk({200, 200}, r, kRed);
-    const double area = skelarm::render::mesh_area(mesh);
-    CHECK(area <= kPi * r * r + kFloatAreaAbs);
-    CHECK_THAT(area, WithinAbs(kPi * r * r, round_deficit(r)));
+    const double painted = mesh_coverage(mesh);
+    const double exact = kPi * r * r + round_band_excess(2 * kPi);
+    CHECK(painted <= exact + kFloatAreaAbs);
+    CHECK_THAT(painted, WithinAbs(exact, painted_tol(r)));
+    // The band reaches half a pixel beyond the radius, its polygon's sides crossing the
+    // circle there (vertices outside by as much as the sides' middles inside).
+    double reach = 0.0;
+    for (const auto& v : mesh.vertices)
+      reach = std::max(reach, std::hypot(v.x - 200.0, v.y - 200.0));
+    const double outer = r + skelarm::render::kFeatherPx;
+    CHECK(reach >= outer - 1e-4);
+    CHECK(reach <= outer + 0.5 * skelarm::render::kCircleTolerancePx + 1e-4);
   }
 }
 
-TEST_CASE("a capsule's triangles cover its analytic area once", "[render_core][tessellate]") {
+TEST_CASE("a capsule's triangles paint its analytic area once", "[render_core][tessellate]") {
   const double r = 10.0, length = 100.0;
-  const double capsule = 2 * r * length + kPi * r * r;
+  const double capsule = 2 * r * length + kPi * r * r + round_band_excess(2 * kPi);
   Mesh mesh;
   Tessellator t(mesh);
   const std::vector<Vec2> segment{{20, 30}, {20 + length * 0.6, 30 + length * 0.8}};
   t.polyline(segment, 2 * r, kRed);
-  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(capsule, round_deficit(r)));
-  CHECK(skelarm::render::mesh_area(mesh) <= capsule + kFloatAreaAbs);
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(capsule, painted_tol(r)));
+  CHECK(mesh_coverage(mesh) <= capsule + kFloatAreaAbs);
 
   // Collinear interior points (and a repeated point) add no join wedges.
   mesh.clear();
   const std::vector<Vec2> straight{{0, 0}, {25, 0}, {25, 0}, {60, 0}, {100, 0}};
   t.polyline(straight, 2 * r, kRed);
-  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(capsule, round_deficit(r)));
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(capsule, painted_tol(r)));
+
+  // A hairline (0.5 px) paints its area too: its band spans it, at reduced alpha.
+  mesh.clear();
+  t.polyline(segment, 0.5, kRed);
+  const double hairline = 0.5 * length + kPi * 0.25 * 0.25;
+  CHECK_THAT(mesh_coverage(mesh), WithinRel(hairline, 0.02));
+  for (const auto& v : mesh.vertices)
+    CHECK(v.a < 255);
 }
 
 TEST_CASE("a right-angle join adds a quarter disk on the outer side", "[render_core][tessellate]") {
@@ -79,8 +109,9 @@ TEST_CASE("a right-angle join adds a quarter disk on the outer side", "[render_c
   t.polyline(corner, 2 * r, kRed);
   // Two rectangles (overlapping in an r×r square, counted twice by the triangle sum), two half
   // disk caps and one quarter-disk join.
-  const double expected = 2 * r * (50 + 30) + kPi * r * r + 0.25 * kPi * r * r;
-  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(expected, round_deficit(r)));
+  const double expected =
+      2 * r * (50 + 30) + kPi * r * r + 0.25 * kPi * r * r + round_band_excess(2 * kPi + 0.5 * kPi);
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(expected, painted_tol(r)));
   // The join wedge sits outside the corner: some vertex lies beyond (50 + r·cos45°, −r·sin45°).
   bool outer = false;
   for (const auto& v : mesh.vertices)
@@ -129,21 +160,32 @@ TEST_CASE("ring, arrow and outlined rectangle areas", "[render_core][tessellate]
   Mesh mesh;
   Tessellator t(mesh);
   t.ring({100, 100}, 30.0, 6.0, kRed);
+  // The outer band's excess and the hole's band's deficit cancel.
   const double ring = kPi * (33.0 * 33.0 - 27.0 * 27.0);
-  CHECK_THAT(skelarm::render::mesh_area(mesh),
-             WithinAbs(ring, round_deficit(33.0) + round_deficit(27.0)));
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(ring, painted_tol(33.0) + painted_tol(27.0)));
 
   mesh.clear();
   t.arrow({0, 0}, {100, 0}, 4.0, 20.0, kRed);
-  // Shaft (80 × 4) with a half-disk tail, and a 20 px long, 20 px wide head.
-  const double arrow = 80.0 * 4.0 + 0.5 * kPi * 4.0 + 0.5 * 20.0 * 20.0;
-  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(arrow, round_deficit(2.0)));
+  // Shaft (80 × 4) with a half-disk tail, and a 20 px long, 20 px wide head. A band on a
+  // convex polygon paints its corners' excess: the offsets at distance d are the polygon
+  // scaled about its incentre, area S·(1 + d/ρ)², which with coverage linear in d from
+  // −½ to ½ integrates to S + S/(12ρ²) = S + P²/(48 S) (π/12 for a circle).
+  const double head = 0.5 * 20.0 * 20.0, head_perimeter = 20.0 + 2 * std::hypot(20.0, 10.0);
+  const double arrow = 80.0 * 4.0 + 0.5 * kPi * 4.0 + round_band_excess(kPi) + head +
+                       head_perimeter * head_perimeter / (48 * head);
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(arrow, painted_tol(2.0)));
 
   mesh.clear();
   t.rect({10, 10}, {50, 30}, kRed, Color{0, 0, 0}, 2.0);
-  // Fill 40×20 plus a 2 px outline centred on the border.
-  const double rect = 40.0 * 20.0 + (42.0 * 22.0 - 38.0 * 18.0);
-  CHECK_THAT(skelarm::render::mesh_area(mesh), WithinAbs(rect, kFloatAreaAbs));
+  // Fill 40×20 plus a 2 px outline centred on the border (the sum counts both). A box's band
+  // paints its straight edges exactly and 1/12 px² more at each corner: the frame's outer
+  // corners add what its hole's corners take away, the fill adds 4/12.
+  const double fill = 40.0 * 20.0, frame = 42.0 * 22.0 - 38.0 * 18.0;
+  constexpr double kCorners = 4.0 / 12.0;
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(fill + kCorners + frame, 1e-2));
+  mesh.clear();
+  t.rect({10, 10}, {50, 30}, kRed, std::nullopt, 0.0);
+  CHECK_THAT(mesh_coverage(mesh), WithinAbs(fill + kCorners, 1e-2));
 }
 
 TEST_CASE("world items are mapped through the view, pixel items are not",
@@ -181,8 +223,8 @@ TEST_CASE("world items are mapped through the view, pixel items are not",
   ring.width_px = 2.0;
   REQUIRE(t.item(ring, view));
   const double r = 0.1 * view.scale;
-  CHECK_THAT(skelarm::render::mesh_area(mesh),
-             WithinAbs(kPi * ((r + 1) * (r + 1) - (r - 1) * (r - 1)), 2 * round_deficit(r + 1)));
+  CHECK_THAT(mesh_coverage(mesh),
+             WithinAbs(kPi * ((r + 1) * (r + 1) - (r - 1) * (r - 1)), 2 * painted_tol(r + 1)));
   CHECK_FALSE(t.item(skelarm::render::Text{}, view));
 }
 
