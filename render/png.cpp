@@ -277,6 +277,10 @@ double PngWriterPool::encode_seconds() const {
   return impl_->encode_seconds;
 }
 
+int PngWriterPool::threads() const {
+  return static_cast<int>(impl_->workers.size());
+}
+
 long PngWriterPool::files_written() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->files;

@@ -45,6 +45,8 @@ class PngWriterPool {
   /// Sum of encode + write time over all workers (seconds) and files written so far.
   double encode_seconds() const;
   long files_written() const;
+  /// Encoder threads.
+  int threads() const;
 
  private:
   struct Impl;

@@ -327,6 +327,20 @@ class RunRenderer {
   // The animation: frames/ files and/or the video, with progress calls.
   void frames(const RenderInput& input) {
     const auto t0 = Clock::now();
+    const double scene_before = scene_seconds_;
+    frames_loop(input);
+    // Until the last frame's file is written: the loop's rate is the files' rate.
+    pool_.wait();
+    result_.frame_split = {.frames = result_.frames,
+                           .scene = scene_seconds_ - scene_before,
+                           .canvas = canvas_.timings(),
+                           .encode = pool_.encode_seconds(),
+                           .wall = seconds(t0, Clock::now()),
+                           .encoder_threads = pool_.threads()};
+  }
+
+  void frames_loop(const RenderInput& input) {
+    const auto t0 = Clock::now();
     FrameSequence frames(input, options_, metrics());
     scene_seconds_ += seconds(t0, Clock::now());
     const std::vector<double>& times = frames.times();
@@ -396,6 +410,29 @@ std::optional<VideoFormat> video_format_of(const fs::path& file) {
   if (ext == ".gif") return VideoFormat::gif;
   if (ext == ".png" || ext == ".apng") return VideoFormat::apng;
   return std::nullopt;
+}
+
+std::string frame_split_text(const RenderResult::FrameSplit& f) {
+  if (f.frames <= 0 || f.canvas.images <= 0) return {};
+  const int threads = std::max(1, f.encoder_threads);
+  auto ms = [&](double s) { return 1000.0 * s / static_cast<double>(f.frames); };
+  const double scene = ms(f.scene), draw = ms(f.canvas.draw);
+  const double readback = ms(f.canvas.readback), encode = ms(f.encode);
+  // The GL thread builds, draws and reads back one frame after the other; the encoders work
+  // beside it, `threads` frames at a time.
+  const double gl_stage = scene + draw + readback, encode_stage = encode / threads;
+  const double limit = 1000.0 / std::max(gl_stage, encode_stage);
+  const double rate = f.wall > 0.0 ? static_cast<double>(f.frames) / f.wall : 0.0;
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "%ld frames, per frame: scene %.3f ms, draw %.3f ms, read-back %.3f ms, PNG encode "
+      "%.3f ms on %d thread%s (%.3f ms per frame); limit %.0f frames/s (the slowest "
+      "stage at full overlap: %s); reached %.0f frames/s = %.0f %% of it",
+      f.frames, scene, draw, readback, encode, threads, threads == 1 ? "" : "s", encode_stage,
+      limit, gl_stage >= encode_stage ? "scene + draw + read-back on the GL thread" : "PNG encode",
+      rate, 100.0 * rate / limit);
+  return buf;
 }
 
 void limit_gl_threads(int threads) {

@@ -39,7 +39,22 @@ struct RenderResult {
   double encode_seconds{0.0};                ///< PNG encode + write (summed over threads)
   double svg_seconds{0.0};                   ///< writing path.svg and plots/*.svg
   double wall_seconds{0.0};                  ///< the whole render_run call
+  /// The animation's share alone: its frame loop (until its last file is written).
+  struct FrameSplit {
+    long frames{0};          ///< frames drawn
+    double scene{0.0};       ///< building their scenes (s)
+    CanvasTimings canvas;    ///< drawing and reading them back
+    double encode{0.0};      ///< encoding and writing their PNGs (CPU-s over all encoders)
+    double wall{0.0};        ///< the loop's wall time (s)
+    int encoder_threads{0};  ///< PNG encoder threads
+  } frame_split;             ///< zero without frames
 };
+
+/// The per-frame split of the animation for --verbose: scene, draw, read-back and PNG encode in
+/// ms per frame, the machine's limit (the slowest stage at full overlap: the GL thread's
+/// scene + draw + read-back are one stage, the encoders share theirs) and the fraction of it
+/// the frame loop reached. Empty without frames.
+std::string frame_split_text(const RenderResult::FrameSplit& split);
 
 /// The animation formats --video writes, by the file's extension.
 enum class VideoFormat {

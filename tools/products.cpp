@@ -104,6 +104,9 @@ void render_pictures(const LoadedScenario& loaded, const StateLog& log,
                 "scene %.3f s, draw %.3f s, read-back %.3f s, PNG encode %.3f CPU-s",
                 r.scene_seconds, r.canvas.draw, r.canvas.readback, r.encode_seconds);
   outcome.render_split = split;
+  if (options.verbose && r.frame_split.frames > 0)
+    std::fprintf(stderr, "%srender: %s\n", options.progress_label.c_str(),
+                 render::frame_split_text(r.frame_split).c_str());
 }
 
 // Where the run came from, for metrics.json's context block.

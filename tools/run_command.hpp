@@ -80,6 +80,7 @@ struct ProductOptions {
   std::vector<std::string> max_regression;  ///< --max-regression SPECs, applied in order
   int encoder_threads{0};  ///< PNG encoder threads; 0 = one per core (a batch sets its share)
   bool quiet{false};
+  bool verbose{false};  ///< --verbose: print the render's per-image split on stderr
   std::string progress_label;
   /// Where report.html finds path.png, plots/ and frames/ when this call does not render them
   /// (`report LOG` into a folder rendered earlier); empty = the output folder itself.

@@ -56,6 +56,7 @@ struct ProductArgs {
   std::string baseline;                     ///< --baseline OLD/metrics.json
   std::vector<std::string> max_regression;  ///< --max-regression SPEC (repeatable)
   bool json{false};                         ///< --json: one JSON line on stdout
+  bool verbose{false};                      ///< --verbose: the per-frame render split
 };
 
 struct RunArgs {
@@ -114,6 +115,7 @@ ProductOptions products_of(const ProductArgs& a) {
   check_thresholds_syntax(p.thresholds);
   if (!a.baseline.empty()) p.baseline = fs::absolute(a.baseline);
   p.max_regression = a.max_regression;
+  p.verbose = a.verbose;
   return p;
 }
 
@@ -675,6 +677,13 @@ void add_product_options(CLI::App* sub, ProductArgs& a, bool pictures, bool repo
   }
 }
 
+/// --verbose, for the subcommands that render one run (run, rerun, render).
+void add_verbose(CLI::App* sub, ProductArgs& a) {
+  sub->add_flag("--verbose", a.verbose,
+                "also print the render's split per image (scene, draw, read-back, PNG encode in "
+                "ms) and the fraction of the machine's frame-rate limit reached");
+}
+
 /// --max-steps, for the subcommands that simulate.
 void add_step_limit(CLI::App* sub, ProductArgs& a) {
   sub->add_option("--max-steps", a.limits.max_steps,
@@ -703,6 +712,7 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
   sub->add_flag("--quiet", a.quiet, "no progress or summary on stderr");
   add_product_options(sub, a.products, true, true);
   add_step_limit(sub, a.products);
+  add_verbose(sub, a.products);
 }
 
 }  // namespace
@@ -744,6 +754,7 @@ Dispatch add_rerun(CLI::App& app) {
   rerun->add_flag("--quiet", rr->quiet, "no progress or summary on stderr");
   add_product_options(rerun, rr->products, true, true);
   add_step_limit(rerun, rr->products);
+  add_verbose(rerun, rr->products);
   rerun->footer("Example:\n  skelarm rerun out/reach/run.sklog.npz --out out/reach-again");
   return {rerun, [rr] { return rerun_command(*rr); }};
 }
@@ -822,6 +833,7 @@ Dispatch add_render(CLI::App& app) {
       ->type_name("DIR");
   rend->add_flag("--quiet", rd->quiet, "no progress or summary on stderr");
   add_product_options(rend, rd->products, true, false, false);
+  add_verbose(rend, rd->products);
   rend->footer("Example:\n  skelarm render out/reach/run.sklog.npz --fps 60 --size 1280x960");
   return {rend, [rd] { return render_command(*rd); }};
 }
