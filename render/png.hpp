@@ -12,9 +12,12 @@ namespace skelarm::render {
 
 /// Encoder settings; the defaults are the measured fast setting (see the issue 5 note).
 struct PngOptions {
-  int compression_level{1};  ///< zlib level 0..9
-  int strategy{-1};          ///< zlib strategy; -1 = the default chosen by measurement
-  int filter{-1};            ///< PNG filter mask; -1 = the default chosen by measurement
+  /// zlib level 0..9. 4: antialiased frames (issue 12) compress 27 % worse than multisampled
+  /// ones at level 1 (16.5 kB against 13.0 kB a frame), which took the default run's
+  /// report.html past its 1.5 MB budget; level 4 makes them 12.2 kB for 2.8 ms instead of 1.6.
+  int compression_level{4};
+  int strategy{-1};  ///< zlib strategy; -1 = the default chosen by measurement
+  int filter{-1};    ///< PNG filter mask; -1 = the default chosen by measurement
 };
 
 /// Encode `image` as an 8-bit RGB PNG. Same image and options → same bytes.
