@@ -7,7 +7,9 @@
 #include "cli_values.hpp"
 #include "engine/io/scenario_file.hpp"
 #include "render/render_run.hpp"
+#include "render/scene/frame_sequence.hpp"
 #include "report/baseline.hpp"
+#include "report/html.hpp"
 #include "report/products.hpp"
 #include "report/thresholds.hpp"
 
@@ -61,6 +63,18 @@ report::RunFacts facts_of(const LoadedScenario& loaded, const StateLog& log) {
   return report::run_facts(loaded.scenario, build_loaded(loaded), log);
 }
 
+// The PNG level of a run's pictures. report.html inlines every frame of an animation of at most
+// ReportPage::max_frames frames, so those are encoded smaller (the default level, 4: the default
+// run's page stays within its 1.5 MB); a longer animation, of which the page embeds only a
+// sample, is bound by encoding and gets zlib level 1 (about 1.7x faster, 35 % larger files).
+namespace {
+int picture_png_level(const StateLog& log, const render::RenderOptions& ro) {
+  if (!ro.frames) return ro.png.compression_level;
+  const double frames = render::planned_frame_count(log.time(), ro.fps);
+  return frames <= report::ReportPage{}.max_frames ? ro.png.compression_level : 1;
+}
+}  // namespace
+
 // Frames, path.png and plots/ into `dir`, with a progress line on a terminal. Returns the
 // figures' SVG markup by file (relative to `dir`), for the report.
 std::vector<std::pair<std::string, std::string>> render_pictures(
@@ -85,6 +99,7 @@ std::vector<std::pair<std::string, std::string>> render_pictures(
     if (t.op == report::Threshold::Op::le)
       in.thresholds.push_back({.metric = t.metric, .bound = t.bound});
   render::RenderOptions ro = settings;
+  ro.png.compression_level = picture_png_level(log, ro);
   if (ro.video && ro.video->is_relative()) {  // a relative --video lands in the run folder
     ro.video = dir / *ro.video;
     fs::create_directories(ro.video->parent_path());
@@ -106,6 +121,9 @@ std::vector<std::pair<std::string, std::string>> render_pictures(
                 "scene %.3f s, draw %.3f s, read-back %.3f s, PNG encode %.3f CPU-s",
                 r.scene_seconds, r.canvas.draw, r.canvas.readback, r.encode_seconds);
   outcome.render_split = split;
+  if (options.verbose && r.frame_split.frames > 0)
+    std::fprintf(stderr, "%srender: %s\n", options.progress_label.c_str(),
+                 render::frame_split_text(r.frame_split).c_str());
   std::vector<std::pair<std::string, std::string>> svgs;
   for (const render::SvgFigure& f : r.svgs)
     svgs.emplace_back(f.file.generic_string(), f.markup);
