@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -48,6 +49,12 @@ int wanted_samples() {
 // redundant make-current.
 std::atomic<std::uint64_t> g_next_canvas_id{1};
 thread_local std::uint64_t t_current = 0;
+
+// Held while a context is created and set up, and while one is torn down: contexts of different
+// threads share one EGL display and Mesa screen, and making or destroying two at once is legal
+// but Mesa's least-exercised locking; it happens at every job boundary of a batch. Drawing
+// stays parallel.
+std::mutex g_context_lifetime;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -150,6 +157,7 @@ struct Canvas::Impl {
 
   ~Impl() {
     if (!context) return;
+    const std::lock_guard<std::mutex> lock(g_context_lifetime);
     try {
       make_current();
       if (texture) gl.DeleteTextures(1, &texture);
@@ -160,7 +168,8 @@ struct Canvas::Impl {
     } catch (const std::exception&) {
       // The context goes away with its objects anyway.
     }
-    if (t_current == id) t_current = 0;
+    context.reset();
+    t_current = 0;  // EGL released this thread's current context, whichever canvas it was
   }
 
   // A framebuffer with one colour renderbuffer; false when incomplete.
@@ -283,14 +292,18 @@ Canvas::Canvas(Backend backend, int max_width, int max_height) : impl_(std::make
   std::string reasons;
   for (const Backend b : order) {
     try {
+      const std::lock_guard<std::mutex> lock(g_context_lifetime);
       impl_->context = try_backend(b);
       t_current = impl_->id;
       detail::load_gl_functions(*impl_->context, impl_->gl);
       impl_->setup();
       return;
     } catch (const ContextError& e) {
-      if (t_current == impl_->id) t_current = 0;
-      impl_->context.reset();
+      {
+        const std::lock_guard<std::mutex> lock(g_context_lifetime);
+        impl_->context.reset();
+      }
+      t_current = 0;  // as in ~Impl: destroying it released this thread's current context
       reasons += std::string(reasons.empty() ? "" : "; ") + to_string(b) + ": " + e.what();
     }
   }

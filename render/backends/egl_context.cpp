@@ -28,6 +28,7 @@ struct EglApi {
   decltype(&eglDestroyContext) DestroyContext{};
   decltype(&eglMakeCurrent) MakeCurrent{};
   decltype(&eglGetCurrentContext) GetCurrentContext{};
+  decltype(&eglReleaseThread) ReleaseThread{};
 
   EglApi() {
     library.load(GetError, "eglGetError");
@@ -40,6 +41,7 @@ struct EglApi {
     library.load(DestroyContext, "eglDestroyContext");
     library.load(MakeCurrent, "eglMakeCurrent");
     library.load(GetCurrentContext, "eglGetCurrentContext");
+    library.load(ReleaseThread, "eglReleaseThread");
   }
 };
 
@@ -145,6 +147,11 @@ class EglContext final : public GlContext {
     if (egl().GetCurrentContext() == context_)
       egl().MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     egl().DestroyContext(display_, context_);
+    // Free this thread's EGL state (current context, bound API) now, while the library is in a
+    // known state, rather than in libglvnd's thread-exit destructors beside another thread's
+    // live context (a suspect of the intermittent late-batch crash). The canvas forgets which
+    // context is current on this thread, so another canvas here makes its own current again.
+    egl().ReleaseThread();
   }
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
