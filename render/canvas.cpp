@@ -50,11 +50,14 @@ int wanted_samples() {
 std::atomic<std::uint64_t> g_next_canvas_id{1};
 thread_local std::uint64_t t_current = 0;
 
-// Held while a context is created and set up, and while one is torn down: contexts of different
-// threads share one EGL display and Mesa screen, and making or destroying two at once is legal
-// but Mesa's least-exercised locking; it happens at every job boundary of a batch. Drawing
-// stays parallel.
-std::mutex g_context_lifetime;
+// Held around every GL call of the process: creating and setting up a context, each draw
+// (from make-current to read-back) and the teardown. Contexts of different threads share one
+// EGL display and llvmpipe screen, and Mesa 22.3 (Debian 12) crashes now and then when two
+// threads draw at once: a batch of all example scenarios with --jobs 2 segfaulted about once in
+// 90 runs, with one job's thread in glClear and the other's in the MSAA blit, both inside
+// swrast_dri.so. The screen's rasteriser draws one scene at a time anyway, so this costs a
+// batch little: tessellation, scene building, PNG encoding and simulation stay parallel.
+std::mutex g_gl_calls;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -157,7 +160,7 @@ struct Canvas::Impl {
 
   ~Impl() {
     if (!context) return;
-    const std::lock_guard<std::mutex> lock(g_context_lifetime);
+    const std::lock_guard<std::mutex> lock(g_gl_calls);
     try {
       make_current();
       if (texture) gl.DeleteTextures(1, &texture);
@@ -292,7 +295,7 @@ Canvas::Canvas(Backend backend, int max_width, int max_height) : impl_(std::make
   std::string reasons;
   for (const Backend b : order) {
     try {
-      const std::lock_guard<std::mutex> lock(g_context_lifetime);
+      const std::lock_guard<std::mutex> lock(g_gl_calls);
       impl_->context = try_backend(b);
       t_current = impl_->id;
       detail::load_gl_functions(*impl_->context, impl_->gl);
@@ -300,7 +303,7 @@ Canvas::Canvas(Backend backend, int max_width, int max_height) : impl_(std::make
       return;
     } catch (const ContextError& e) {
       {
-        const std::lock_guard<std::mutex> lock(g_context_lifetime);
+        const std::lock_guard<std::mutex> lock(g_gl_calls);
         impl_->context.reset();
       }
       t_current = 0;  // as in ~Impl: destroying it released this thread's current context
@@ -321,8 +324,9 @@ void Canvas::draw(const Scene& scene, Image& out) {
                                 std::to_string(m.max_width) + "x" + std::to_string(m.max_height));
   const GlFunctions& gl = m.gl;
   const auto t0 = Clock::now();
+  m.tessellate(scene);  // CPU only: outside the process-wide GL lock
+  const std::lock_guard<std::mutex> lock(g_gl_calls);
   m.make_current();
-  m.tessellate(scene);
 
   GlyphAtlas& atlas = m.font.atlas();
   if (atlas.dirty_y1 > atlas.dirty_y0) {

@@ -55,7 +55,7 @@ void check_split(const test::RunResult& r, long frames) {
 
 }  // namespace
 
-TEST_CASE("--verbose prints the per-frame render split on run, rerun and render",
+TEST_CASE("verbose: --verbose prints the per-frame render split on run, rerun and render",
           "[cli][verbose]") {
   const fs::path dir = test::fresh_dir("verbose");
   const auto run = test::run_skelarm(
