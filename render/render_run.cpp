@@ -367,12 +367,13 @@ class RunRenderer {
     const auto t0 = Clock::now();
     const double scene_before = scene_seconds_;
     frames_loop(input);
-    // Until the last frame's file is written: the loop's rate is the files' rate.
-    pool_.wait();
+    // No wait for the encoders: their bounded queue keeps the loop at their pace, and the
+    // figures' drawing overlaps the last frames' encoding.
     result_.frame_split = {.frames = result_.frames,
                            .scene = scene_seconds_ - scene_before,
                            .canvas = canvas_.timings(),
                            .encode = pool_.encode_seconds(),
+                           .encoded = pool_.files_written(),
                            .wall = seconds(t0, Clock::now()),
                            .encoder_threads = pool_.threads()};
   }
@@ -457,7 +458,8 @@ std::string frame_split_text(const RenderResult::FrameSplit& f) {
   const int threads = std::max(1, f.encoder_threads);
   auto ms = [&](double s) { return 1000.0 * s / static_cast<double>(f.frames); };
   const double scene = ms(f.scene), draw = ms(f.canvas.draw);
-  const double readback = ms(f.canvas.readback), encode = ms(f.encode);
+  const double readback = ms(f.canvas.readback);
+  const double encode = f.encoded > 0 ? 1000.0 * f.encode / static_cast<double>(f.encoded) : 0.0;
   // The GL thread builds, draws and reads back one frame after the other; the encoders work
   // beside it, `threads` frames at a time.
   const double gl_stage = scene + draw + readback, encode_stage = encode / threads;

@@ -46,12 +46,14 @@ struct RenderResult {
   double encode_seconds{0.0};   ///< PNG encode + write (summed over threads)
   double svg_seconds{0.0};      ///< making and writing path.svg and plots/*.svg (CPU)
   double wall_seconds{0.0};     ///< the whole render_run call
-  /// The animation's share alone: its frame loop (until its last file is written).
+  /// The animation's share alone: its frame loop, until its last frame is handed to the
+  /// encoders (which finish the queue while the figures are drawn).
   struct FrameSplit {
     long frames{0};          ///< frames drawn
     double scene{0.0};       ///< building their scenes (s)
     CanvasTimings canvas;    ///< drawing and reading them back
-    double encode{0.0};      ///< encoding and writing their PNGs (CPU-s over all encoders)
+    double encode{0.0};      ///< encoding and writing the PNGs done by then (CPU-s, all encoders)
+    long encoded{0};         ///< PNGs written by then (encode / encoded = per frame)
     double wall{0.0};        ///< the loop's wall time (s)
     int encoder_threads{0};  ///< PNG encoder threads
   } frame_split;             ///< zero without frames
