@@ -20,6 +20,42 @@ find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # headers only: Boost.Odeint
 find_package(Threads REQUIRED)
 
+# The skelarm binary links libstdc++, libgcc, libpng, zlib and FreeType (+ Brotli) statically
+# (Debian's own .a archives of the same packages): 13 shared objects mapped and relocated at
+# every start become 4 (libc, libm, libnlopt, the loader), which halves `skelarm --version`.
+# Sanitizer and fuzzing builds keep the shared libraries (their runtimes interpose libstdc++).
+option(SKELARM_STATIC_RUNTIME "Link libstdc++, libgcc, libpng, zlib and FreeType into the skelarm binary" ON)
+if(SKELARM_SANITIZE OR SKELARM_FUZZ OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   OR "${CMAKE_CXX_FLAGS} ${CMAKE_EXE_LINKER_FLAGS}" MATCHES "-fsanitize")
+  set(SKELARM_STATIC_RUNTIME OFF)
+endif()
+
+# skelarm_static_or_shared(<target> <imported shared target> <archive>…): an interface target
+# <target> that links the given Debian .a archives when SKELARM_STATIC_RUNTIME is on and all of
+# them are installed, and the shared library's imported target otherwise.
+function(skelarm_static_or_shared target shared)
+  add_library(${target} INTERFACE)
+  set(archives "")
+  if(SKELARM_STATIC_RUNTIME)
+    foreach(name ${ARGN})
+      find_library(SKELARM_ARCHIVE_${name} NAMES ${name} NO_CACHE)
+      if(NOT SKELARM_ARCHIVE_${name})
+        message(STATUS "skelarm: ${name} not found, ${target} links ${shared}")
+        set(archives "")
+        break()
+      endif()
+      list(APPEND archives ${SKELARM_ARCHIVE_${name}})
+    endforeach()
+  endif()
+  if(archives)
+    get_target_property(includes ${shared} INTERFACE_INCLUDE_DIRECTORIES)
+    target_include_directories(${target} INTERFACE ${includes})
+    target_link_libraries(${target} INTERFACE ${archives})
+  else()
+    target_link_libraries(${target} INTERFACE ${shared})
+  endif()
+endfunction()
+
 # Warnings and sanitizers apply to our own targets only.
 function(skelarm_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)

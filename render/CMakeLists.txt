@@ -5,6 +5,10 @@ add_subdirectory(scene)
 # rendering, video. Draws the scenes of skelarm::scene.
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
+skelarm_static_or_shared(skelarm_png PNG::PNG libpng16.a libz.a)
+# libfreetype.a needs libpng, zlib and Brotli (`pkg-config --static --libs freetype2`).
+skelarm_static_or_shared(skelarm_freetype Freetype::Freetype libfreetype.a libpng16.a libz.a
+                         libbrotlidec.a libbrotlicommon.a)
 find_package(PkgConfig REQUIRED)
 
 # The backends need only the headers at build time: the binary does not link libEGL or
@@ -33,7 +37,7 @@ add_library(skelarm_render STATIC ${SKELARM_RENDER_SOURCES}
 add_library(skelarm::render ALIAS skelarm_render)
 skelarm_include_root(skelarm_render . render)
 target_link_libraries(skelarm_render PUBLIC skelarm::scene skelarm::engine
-                                     PRIVATE PNG::PNG Freetype::Freetype Threads::Threads ${CMAKE_DL_LIBS})
+                                     PRIVATE skelarm_png skelarm_freetype Threads::Threads ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   target_sources(skelarm_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/backends/osmesa_context.cpp)
   target_include_directories(skelarm_render PRIVATE ${OSMESA_INCLUDE_DIRS})

@@ -23,3 +23,8 @@ target_compile_definitions(skelarm PRIVATE SKELARM_VERSION="${PROJECT_VERSION}"
                                            SKELARM_GIT_REVISION="${SKELARM_GIT_REVISION}"
                                            SKELARM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 skelarm_target_defaults(skelarm)
+if(SKELARM_STATIC_RUNTIME)
+  # libstdc++ and libgcc inside the binary (top-level CMakeLists.txt says why). The GL drivers
+  # opened later with dlopen bring their own shared libstdc++; no C++ object crosses to them.
+  target_link_options(skelarm PRIVATE -static-libstdc++ -static-libgcc)
+endif()

@@ -2,9 +2,14 @@
 file(GLOB SKELARM_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(skelarm_io STATIC ${SKELARM_IO_SOURCES})
 add_library(skelarm::io ALIAS skelarm_io)
-find_package(tomlplusplus REQUIRED)
+# toml++ (Debian's libtomlplusplus-dev) is compiled into skelarm_io from its own header
+# (toml_library.cpp defines TOML_IMPLEMENTATION) instead of linking libtomlplusplus.so: the
+# shared library would bring the shared libstdc++ into every process.
+find_path(SKELARM_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)
 skelarm_include_root(skelarm_io engine io)
-target_link_libraries(skelarm_io PUBLIC skelarm::engine PRIVATE tomlplusplus::tomlplusplus)
+target_include_directories(skelarm_io SYSTEM PRIVATE ${SKELARM_TOMLPLUSPLUS_INCLUDE})
+target_compile_definitions(skelarm_io PRIVATE TOML_HEADER_ONLY=0)
+target_link_libraries(skelarm_io PUBLIC skelarm::engine)
 skelarm_target_defaults(skelarm_io)
 # .sklog.npz archives are written with zlib (npz_writer.cpp: raw deflate on several threads)
 # and read with libzip (statelog_file.cpp). Found through
@@ -17,4 +22,5 @@ target_include_directories(skelarm_io PRIVATE ${LIBZIP_INCLUDE_DIRS})
 target_compile_options(skelarm_io PRIVATE ${LIBZIP_CFLAGS_OTHER})
 target_link_libraries(skelarm_io PRIVATE ${CMAKE_DL_LIBS})
 find_package(ZLIB REQUIRED)
-target_link_libraries(skelarm_io PRIVATE ZLIB::ZLIB Threads::Threads)
+skelarm_static_or_shared(skelarm_zlib ZLIB::ZLIB libz.a)
+target_link_libraries(skelarm_io PRIVATE skelarm_zlib Threads::Threads)

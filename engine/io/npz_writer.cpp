@@ -83,6 +83,28 @@ Packed pack_member(const ZipMemberInput& m, bool (*cancelled)()) {
   return p;
 }
 
+std::size_t total_bytes(std::span<const ZipMemberInput> members) {
+  std::size_t bytes = 0;
+  for (const ZipMemberInput& m : members)
+    bytes += m.head.size() + m.body.size();
+  return bytes;
+}
+
+/// Every member stored, on this thread.
+std::vector<Packed> store_members(std::span<const ZipMemberInput> members, bool (*cancelled)()) {
+  std::vector<Packed> packed;
+  packed.reserve(members.size());
+  for (const ZipMemberInput& m : members)
+    packed.push_back(
+        {.crc = member_crc(m, cancelled), .size = m.head.size() + m.body.size(), .deflated = {}});
+  return packed;
+}
+
+unsigned pack_threads(std::span<const ZipMemberInput> members, const ZipWriteOptions& options) {
+  return options.threads != 0 ? options.threads
+                              : zip_deflate_threads(members, std::thread::hardware_concurrency());
+}
+
 /// Every member packed, the largest first, on `threads` threads (this one among them).
 std::vector<Packed> pack_members(std::span<const ZipMemberInput> members, unsigned threads,
                                  bool (*cancelled)()) {
@@ -295,10 +317,7 @@ DeflatedBytes raw_deflate(std::span<const std::uint8_t> head, std::span<const st
 }
 
 unsigned zip_deflate_threads(std::span<const ZipMemberInput> members, unsigned cores) {
-  std::size_t bytes = 0;
-  for (const ZipMemberInput& m : members)
-    bytes += m.head.size() + m.body.size();
-  const std::size_t by_size = std::max<std::size_t>(1, bytes / kZipBytesPerThread);
+  const std::size_t by_size = std::max<std::size_t>(1, total_bytes(members) / kZipBytesPerThread);
   return static_cast<unsigned>(std::min({by_size, std::max<std::size_t>(members.size(), 1),
                                          static_cast<std::size_t>(std::max(cores, 1u))}));
 }
@@ -309,10 +328,10 @@ std::vector<std::uint8_t> write_zip(std::span<const ZipMemberInput> members,
     if (m.name.size() > 0xFFFFu)
       throw std::invalid_argument("write_zip: a member name is longer than 65535 bytes");
   check_cancel(options.cancelled);
-  const unsigned threads = options.threads != 0
-                               ? options.threads
-                               : zip_deflate_threads(members, std::thread::hardware_concurrency());
-  std::vector<Packed> packed = pack_members(members, threads, options.cancelled);
+  std::vector<Packed> packed =
+      total_bytes(members) < options.deflate_from_bytes
+          ? store_members(members, options.cancelled)
+          : pack_members(members, pack_threads(members, options), options.cancelled);
   std::vector<Entry> entries;
   std::uint64_t at = 0;
   std::size_t directory_bytes = 0;

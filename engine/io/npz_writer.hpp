@@ -33,10 +33,13 @@ struct ZipWriteOptions {
   /// Called between slices of compression on every thread; true abandons the write with
   /// std::runtime_error("... cancelled"). Null never cancels.
   bool (*cancelled)() = nullptr;
+  /// Members whose bytes add up to less than this are all stored, none deflated.
+  std::size_t deflate_from_bytes = 0;
 };
 
 /// A zip archive of `members` in the given order: each one deflated at zlib level 1, or stored
-/// when deflate leaves more than kZipStoreAboveRatio of its bytes; every time stamp 1980-01-01
+/// when deflate leaves more than kZipStoreAboveRatio of its bytes (or when all members add up
+/// to less than options.deflate_from_bytes); every time stamp 1980-01-01
 /// 00:00, Unix mode 0644, UTF-8 names flagged. Identical input gives identical bytes whatever
 /// the thread count. Throws std::invalid_argument for a name longer than 65 535 bytes,
 /// std::runtime_error when zlib fails or the write is cancelled.
@@ -47,6 +50,11 @@ std::vector<std::uint8_t> write_zip(std::span<const ZipMemberInput> members,
 /// (float64 channels that barely compress, e.g. the short reach's dq and tau at 0.95: storing
 /// costs < 10 % size and spares every later inflate).
 inline constexpr double kZipStoreAboveRatio = 0.9;
+/// What skelarm's StateLog files use as ZipWriteOptions::deflate_from_bytes: a log of less
+/// than 256 KiB is stored whole. Deflating the 2 s reach's 115 KB log takes about 2 ms of CPU
+/// (a third of `run --no-render`, with a thread and 270 KB of zlib state per member) and saves
+/// 21 KB; from 256 KiB on, the saving (about 20 % of float64 channels) is worth its time.
+inline constexpr std::size_t kLogDeflateFromBytes = 256 * 1024;
 /// Members' bytes per compressing thread: below this a second thread costs more than it saves
 /// (tests/bench/log_bench.cpp, BM_LogWriteZip).
 inline constexpr std::size_t kZipBytesPerThread = 16 * 1024;

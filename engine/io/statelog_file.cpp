@@ -123,7 +123,8 @@ std::vector<std::uint8_t> zip_members(std::span<const MemberSource> members) {
                                   *defect);
     inputs.push_back({.name = m.name, .head = m.head, .body = m.body});
   }
-  return write_zip(inputs, {.cancelled = g_write_cancelled.load()});
+  return write_zip(
+      inputs, {.cancelled = g_write_cancelled.load(), .deflate_from_bytes = kLogDeflateFromBytes});
 }
 
 /// The zip archive of `bytes`, opened read-only with its consistency checked.

@@ -6,5 +6,4 @@ target_compile_definitions(skelarm_bench PRIVATE SKELARM_SOURCE_DIR="${PROJECT_S
 target_include_directories(skelarm_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 skelarm_target_defaults(skelarm_bench)
 # log_bench.cpp compares zlib's methods directly.
-find_package(ZLIB REQUIRED)
-target_link_libraries(skelarm_bench PRIVATE ZLIB::ZLIB)
+target_link_libraries(skelarm_bench PRIVATE skelarm_zlib)

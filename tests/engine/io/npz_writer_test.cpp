@@ -130,6 +130,24 @@ TEST_CASE("npz_writer: a member is stored when deflate saves less than 10 %", "[
   }
 }
 
+TEST_CASE("npz_writer: members adding up to less than deflate_from_bytes are all stored",
+          "[io][npz]") {
+  const auto members = mixed_members();
+  std::size_t total = 0;
+  for (const NpzMember& m : members)
+    total += m.bytes.size();
+  for (const auto& [from, stored] : {std::pair{total + 1, true}, std::pair{total, false}}) {
+    INFO("deflate_from_bytes " << from << " for " << total << " bytes");
+    const Bytes zip = skelarm::io::write_zip(inputs(members), {.deflate_from_bytes = from});
+    CHECK(skelarm::io::read_npz(zip, "mixed") == members);
+    const std::vector<CentralEntry> dir = central_directory(zip);
+    REQUIRE(dir.size() == members.size());
+    CHECK(dir[0].method == (stored ? 0u : 8u));  // the ramp, which deflates well
+    for (const CentralEntry& e : dir)
+      if (stored) CHECK((e.method == 0 && e.packed == e.size));
+  }
+}
+
 TEST_CASE("npz_writer: headers as numpy writes them", "[io][npz]") {
   const Bytes zip = skelarm::io::write_zip(inputs(mixed_members()));
   std::uint64_t expected_offset = 0;

@@ -323,13 +323,18 @@ TEST_CASE("statelog_file: identical logs give identical bytes", "[io][npz][state
   const Bytes a = skelarm::io::write_state_log_bytes(sample_log(50));
   const Bytes b = skelarm::io::write_state_log_bytes(sample_log(50));
   CHECK(a == b);
-  // Zip local headers carry the fixed 1980-01-01 00:00 stamp and deflate (method 8).
+  // Zip local headers carry the fixed 1980-01-01 00:00 stamp; a log under 256 KiB is stored
+  // (method 0), a larger one deflated (method 8).
   REQUIRE(a.size() > 30);
   CHECK(a[0] == 'P');
   CHECK(a[1] == 'K');
-  CHECK((a[8] | (a[9] << 8)) == 8);       // compression method
+  CHECK((a[8] | (a[9] << 8)) == 0);       // compression method
   CHECK((a[10] | (a[11] << 8)) == 0);     // DOS time 00:00:00
   CHECK((a[12] | (a[13] << 8)) == 0x21);  // DOS date 1980-01-01
+  const Bytes large = skelarm::io::write_state_log_bytes(sample_log(10000));
+  REQUIRE(large.size() > 30);
+  CHECK((large[8] | (large[9] << 8)) == 8);
+  CHECK(skelarm::io::read_state_log_bytes(large, "large") == sample_log(10000));
 
   SECTION("an unstamped log is stamped at write time; only the stamp differs") {
     StateLog log = sample_log(50);
@@ -657,13 +662,16 @@ TEST_CASE("statelog_file: malformed archives are rejected with a message", "[io]
   }
   SECTION("a corrupt member") {
     Bytes b = skelarm::io::write_npz(members);
-    // Damage the compressed data of q.npy, the second member: just after its local header.
+    // Damage the last 10 bytes of q.npy's data (the second member; stored, as the log is
+    // small): past the NPY header, so only the CRC check can tell.
     const std::string s(b.begin(), b.end());
     const auto name_at = s.find("q.npy");
     REQUIRE(name_at != std::string::npos);
     const std::size_t header = name_at - 30;
     const std::size_t data = name_at + 5 + (b[header + 28] | (b[header + 29] << 8));
-    for (std::size_t i = data + 2; i < data + 12; ++i)
+    const std::size_t packed = b[header + 18] | (b[header + 19] << 8) | (b[header + 20] << 16);
+    REQUIRE(packed > 12);
+    for (std::size_t i = data + packed - 10; i < data + packed; ++i)
       b[i] ^= 0x5a;
     CHECK_THAT(read_error(b), StartsWith(p + "q.npy: corrupt member (libzip: "));
   }
