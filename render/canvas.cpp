@@ -365,10 +365,13 @@ void Canvas::draw(const Scene& scene, Image& out) {
     gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+  // RGBA, llvmpipe's own layout: 0.07-0.10 ms for 640x480 against 0.31-0.38 ms for RGB
+  // (docs/notes/frames-measurements.md). The PNG encoder drops the 4th byte on its thread.
   out.width = w;
   out.height = h;
-  out.rgb.resize(static_cast<std::size_t>(w) * h * 3);
-  gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data());
+  out.channels = 4;
+  out.pixels.resize(static_cast<std::size_t>(w) * h * 4);
+  gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
   if (const GLenum e = gl.GetError(); e != GL_NO_ERROR)
     throw std::runtime_error("GL error " + hex(e) + " while drawing a " + std::to_string(w) + "x" +
                              std::to_string(h) + " scene on " + m.renderer);

@@ -71,9 +71,10 @@ bool encode_into(const Image& image, int level, int strategy, int filter, Sink& 
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);
-  const std::size_t stride = static_cast<std::size_t>(image.width) * 3;
+  if (image.channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER);  // RGBA rows, RGB file
+  const std::size_t stride = static_cast<std::size_t>(image.width) * image.channels;
   for (int y = 0; y < image.height; ++y) {
-    png_write_row(png, const_cast<png_bytep>(image.rgb.data() + y * stride));
+    png_write_row(png, const_cast<png_bytep>(image.pixels.data() + y * stride));
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
@@ -87,11 +88,12 @@ std::string errno_text() {
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
-  if (image.width < 1 || image.height < 1 ||
-      image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+  if (image.width < 1 || image.height < 1 || (image.channels != 3 && image.channels != 4) ||
+      image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * image.channels)
     throw std::invalid_argument("encode_png: image of " + std::to_string(image.width) + "x" +
-                                std::to_string(image.height) + " pixels has " +
-                                std::to_string(image.rgb.size()) + " bytes");
+                                std::to_string(image.height) + " pixels and " +
+                                std::to_string(image.channels) + " channels has " +
+                                std::to_string(image.pixels.size()) + " bytes");
   if (options.compression_level < 0 || options.compression_level > 9)
     throw std::invalid_argument("PNG compression level must be 0..9, got " +
                                 std::to_string(options.compression_level));
@@ -156,9 +158,9 @@ Image read_png(const std::filesystem::path& file) {
   Image out(static_cast<int>(png.width), static_cast<int>(png.height));
   const std::size_t n = static_cast<std::size_t>(out.width) * out.height;
   for (std::size_t i = 0; i < n; ++i) {
-    out.rgb[3 * i] = rgba[4 * i];
-    out.rgb[3 * i + 1] = rgba[4 * i + 1];
-    out.rgb[3 * i + 2] = rgba[4 * i + 2];
+    out.pixels[3 * i] = rgba[4 * i];
+    out.pixels[3 * i + 1] = rgba[4 * i + 1];
+    out.pixels[3 * i + 2] = rgba[4 * i + 2];
   }
   return out;
 }

@@ -120,8 +120,8 @@ class VideoPipe {
     pthread_sigmask(SIG_BLOCK, &pipe_set, &old_mask_);
 
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
-    std::vector<std::string> args{"ffmpeg",   "-y",    "-loglevel", "error", "-f", "rawvideo",
-                                  "-pix_fmt", "rgb24", "-s",        size,    "-r", format_fps(fps),
+    std::vector<std::string> args{"ffmpeg",   "-y",   "-loglevel", "error", "-f", "rawvideo",
+                                  "-pix_fmt", "rgba", "-s",        size,    "-r", format_fps(fps),
                                   "-i",       "-"};
     const std::vector<std::string> encoder =
         encoder_args(*video_format_of(file), width % 2 != 0 || height % 2 != 0);
@@ -161,8 +161,11 @@ class VideoPipe {
   }
 
   void write(const Image& image) {
-    const std::uint8_t* p = image.rgb.data();
-    std::size_t left = image.rgb.size();
+    if (image.channels != 4)
+      throw std::logic_error("VideoPipe: frames come from the canvas, RGBA; got " +
+                             std::to_string(image.channels) + " channels");
+    const std::uint8_t* p = image.pixels.data();
+    std::size_t left = image.pixels.size();
     while (left > 0) {
       const ssize_t n = ::write(fd_, p, left);
       if (n < 0 && errno == EINTR) continue;

@@ -21,10 +21,11 @@ render::Image shrink(const render::Image& image, int max_width) {
         for (int dy = 0; dy < f; ++dy)
           for (int dx = 0; dx < f; ++dx)
             sum +=
-                image.rgb[((static_cast<std::size_t>(y) * f + dy) * image.width + x * f + dx) * 3 +
-                          c];
+                image.pixels[((static_cast<std::size_t>(y) * f + dy) * image.width + x * f + dx) *
+                                 image.channels +
+                             c];
         // Rounded to the nearest: a flat colour stays exactly that colour.
-        out.rgb[(static_cast<std::size_t>(y) * out.width + x) * 3 + c] =
+        out.pixels[(static_cast<std::size_t>(y) * out.width + x) * 3 + c] =
             static_cast<std::uint8_t>((sum + area / 2) / area);
       }
   return out;

@@ -90,7 +90,7 @@ void BM_CanvasDraw(benchmark::State& state, Backend backend) {
   const CanvasTimings before = canvas->timings();
   for (auto _ : state) {
     canvas->draw(scene, image);
-    benchmark::DoNotOptimize(image.rgb.data());
+    benchmark::DoNotOptimize(image.pixels.data());
   }
   const CanvasTimings& t = canvas->timings();
   const double n = static_cast<double>(t.images - before.images);

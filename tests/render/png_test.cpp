@@ -27,14 +27,14 @@ Image sample_image(int w, int h) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = (static_cast<std::size_t>(y) * w + x) * 3;
       if (y < h / 3) {
-        img.rgb[i] = img.rgb[i + 1] = img.rgb[i + 2] = 255;
+        img.pixels[i] = img.pixels[i + 1] = img.pixels[i + 2] = 255;
       } else if (y < 2 * h / 3) {
-        img.rgb[i] = static_cast<std::uint8_t>(x);
-        img.rgb[i + 1] = static_cast<std::uint8_t>(y);
-        img.rgb[i + 2] = 128;
+        img.pixels[i] = static_cast<std::uint8_t>(x);
+        img.pixels[i + 1] = static_cast<std::uint8_t>(y);
+        img.pixels[i + 2] = 128;
       } else {
         for (int c = 0; c < 3; ++c)
-          img.rgb[i + c] = static_cast<std::uint8_t>(byte(rng));
+          img.pixels[i + c] = static_cast<std::uint8_t>(byte(rng));
       }
     }
   return img;
@@ -86,10 +86,30 @@ TEST_CASE("read_png drops the alpha of RGBA files", "[render_core][png]") {
   REQUIRE(img.height == h);
   for (int k = 0; k < w * h; ++k) {
     INFO("pixel " << k);
-    CHECK(img.rgb[3 * k] == rgba[4 * k]);
-    CHECK(img.rgb[3 * k + 1] == rgba[4 * k + 1]);
-    CHECK(img.rgb[3 * k + 2] == rgba[4 * k + 2]);
+    CHECK(img.pixels[3 * k] == rgba[4 * k]);
+    CHECK(img.pixels[3 * k + 1] == rgba[4 * k + 1]);
+    CHECK(img.pixels[3 * k + 2] == rgba[4 * k + 2]);
   }
+}
+
+TEST_CASE("an RGBA image (as the canvas reads back) encodes to its RGB image's PNG",
+          "[render_core][png]") {
+  const Image rgb = sample_image(37, 23);
+  Image rgba(rgb.width, rgb.height, 4);
+  for (std::size_t k = 0; k < std::size_t{37} * 23; ++k) {
+    for (int c = 0; c < 3; ++c)
+      rgba.pixels[4 * k + c] = rgb.pixels[3 * k + c];
+    rgba.pixels[4 * k + 3] = static_cast<std::uint8_t>(k * 7);  // not part of the picture
+  }
+  CHECK(rgba == rgb);
+  for (const int level : {1, 4, 9})
+    CHECK(encode_png(rgba, {level, -1, -1}) == encode_png(rgb, {level, -1, -1}));
+  Image short_rows = rgba;
+  short_rows.pixels.pop_back();
+  CHECK_THROWS_WITH(encode_png(short_rows), Contains("37x23 pixels and 4 channels"));
+  Image two = rgb;
+  two.channels = 2;
+  CHECK_THROWS_AS(encode_png(two), std::invalid_argument);
 }
 
 TEST_CASE("PNG errors name the file and the bad value", "[render_core][png]") {
@@ -106,7 +126,8 @@ TEST_CASE("PNG errors name the file and the bad value", "[render_core][png]") {
                     "PNG compression level must be 0..9, got 10");
   CHECK_THROWS_WITH(encode_png(Image(2, 2), PngOptions{1, 7, -1}),
                     "PNG zlib strategy must be -1 or 0..4, got 7");
-  CHECK_THROWS_WITH(encode_png(Image()), "encode_png: image of 0x0 pixels has 0 bytes");
+  CHECK_THROWS_WITH(encode_png(Image()),
+                    "encode_png: image of 0x0 pixels and 3 channels has 0 bytes");
 }
 
 TEST_CASE("PngWriterPool writes every file and rethrows the first error once",
@@ -130,13 +151,13 @@ TEST_CASE("PngWriterPool writes every file and rethrows the first error once",
 TEST_CASE("PngWriterPool hands back the buffers of written images", "[render_core][png]") {
   TempDir dir;
   PngWriterPool pool(2, {}, 2);  // keeps at most queue limit + threads = 4 spare buffers
-  CHECK(pool.spare_image().rgb.capacity() == 0);  // nothing written yet: an empty image
+  CHECK(pool.spare_image().pixels.capacity() == 0);  // nothing written yet: an empty image
   for (int k = 0; k < 6; ++k)
     pool.submit(sample_image(32, 24), dir.path / ("f_" + std::to_string(k) + ".png"));
   pool.wait();
   int spares = 0;
-  for (Image spare = pool.spare_image(); spare.rgb.capacity() > 0; spare = pool.spare_image()) {
-    CHECK(spare.rgb.capacity() >= std::size_t{32} * 24 * 3);
+  for (Image spare = pool.spare_image(); spare.pixels.capacity() > 0; spare = pool.spare_image()) {
+    CHECK(spare.pixels.capacity() >= std::size_t{32} * 24 * 3);
     ++spares;
   }
   CHECK(spares == 4);

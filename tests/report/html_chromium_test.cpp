@@ -77,10 +77,10 @@ void check_loaded_cleanly(const Browser& b, const fs::path& page) {
 /// Pixels of `image` within `tol` of `rgb` in every channel.
 long count_colour(const skelarm::render::Image& image, std::array<std::uint8_t, 3> rgb, int tol) {
   long n = 0;
-  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+  for (std::size_t i = 0; i + 2 < image.pixels.size(); i += 3) {
     bool near = true;
     for (int c = 0; c < 3; ++c)
-      near = near && std::abs(image.rgb[i + c] - rgb[c]) <= tol;
+      near = near && std::abs(image.pixels[i + c] - rgb[c]) <= tol;
     n += near;
   }
   return n;
@@ -93,8 +93,9 @@ constexpr int kColourTol = 3;
 void check_not_blank(const skelarm::render::Image& shot) {
   std::vector<bool> seen(1 << 15, false);
   long distinct = 0;
-  for (std::size_t i = 0; i + 2 < shot.rgb.size(); i += 3) {
-    const int key = (shot.rgb[i] >> 3) << 10 | (shot.rgb[i + 1] >> 3) << 5 | shot.rgb[i + 2] >> 3;
+  for (std::size_t i = 0; i + 2 < shot.pixels.size(); i += 3) {
+    const int key =
+        (shot.pixels[i] >> 3) << 10 | (shot.pixels[i + 1] >> 3) << 5 | shot.pixels[i + 2] >> 3;
     if (!seen[key]) {
       seen[key] = true;
       ++distinct;
