@@ -130,8 +130,7 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
     baseline->results = compare_with_baseline(metrics, baseline->file.doc, request.margins);
   }
   ReportOutcome outcome{.metrics = to_json(metrics, results, baseline ? &*baseline : nullptr)};
-  // The report's own stage, as far as it can be known inside metrics.json: computing the
-  // metrics, thresholds and baseline (writing the files comes after).
+  // The metrics stage: computing the metrics, thresholds and baseline.
   outcome.metrics["context"]["wall_time_s"]["metrics"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.passed = outcome.metrics["passed"].get<bool>();
@@ -147,7 +146,7 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
   }
   outcome.summary_md = run_summary_md(outcome.metrics, plot_links(request.images_dir));
 
-  io::write_file_atomically(dir / "metrics.json", outcome.metrics.dump(2) + "\n", "metrics.json");
+  const auto pages = std::chrono::steady_clock::now();
   io::write_file_atomically(dir / "junit.xml", junit_document({outcome.junit}), "junit.xml");
   const ReportPage page{.metrics = outcome.metrics,
                         .scenario_toml = request.context.scenario_toml,
@@ -157,6 +156,11 @@ ReportOutcome write_report(const StateLog& log, const RunFacts& facts, const Rep
                         .svg_markup = request.svg_markup};
   io::write_file_atomically(dir / "report.html", report_html(page), "report.html");
   io::write_file_atomically(dir / "summary.md", outcome.summary_md, "summary.md");
+  // metrics.json comes last, so that it holds the pages' own stage too (junit.xml, report.html
+  // and summary.md, which show the stages before them).
+  outcome.metrics["context"]["wall_time_s"]["report"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - pages).count();
+  io::write_file_atomically(dir / "metrics.json", outcome.metrics.dump(2) + "\n", "metrics.json");
   return outcome;
 }
 

@@ -215,7 +215,7 @@ ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
     outcome.failures = r.failures;
     outcome.junit = r.junit;
     outcome.summary_md = r.summary_md;
-    wall["report"] = seconds_since(start);
+    wall["report"] = seconds_since(start);  // metrics and pages; metrics.json splits the two
   }
   outcome.wall = wall;
   return outcome;

@@ -131,12 +131,18 @@ TEST_CASE("write_report: metrics.json, junit.xml and report.html of one computat
       report::compute_metrics(report::metrics_input(facts, r.run.log, request.context));
   const auto results = report::check_thresholds(
       m, report::merge_thresholds(report::thresholds_from_scenario(s.report), request.overrides));
-  // The same document, but for the report's own wall time (stage "metrics"), added after.
+  // The same document, but for the report's own wall times (stages "metrics" and "report"),
+  // added after.
   json expected = report::to_json(m, results);
-  REQUIRE(out.metrics["context"]["wall_time_s"].contains("metrics"));
-  CHECK(out.metrics["context"]["wall_time_s"]["metrics"].get<double>() >= 0.0);
-  expected["context"]["wall_time_s"]["metrics"] = out.metrics["context"]["wall_time_s"]["metrics"];
+  for (const char* stage : {"metrics", "report"}) {
+    INFO("stage " << stage);
+    REQUIRE(out.metrics["context"]["wall_time_s"].contains(stage));
+    CHECK(out.metrics["context"]["wall_time_s"][stage].get<double>() >= 0.0);
+    expected["context"]["wall_time_s"][stage] = out.metrics["context"]["wall_time_s"][stage];
+  }
   CHECK(expected == out.metrics);
+  // report.html shows the stages before it: the metrics stage, not its own.
+  CHECK_THAT(read_text(dir / "report.html"), !Catch::Contains("<tr><td>report</td>"));
   CHECK_FALSE(out.passed);
   REQUIRE(out.failures.size() == 1);
   CHECK_THAT(out.failures[0], Catch::StartsWith("endpoint.final_error = "));
