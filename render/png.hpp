@@ -12,10 +12,11 @@ namespace skelarm::render {
 
 /// Encoder settings; the defaults are the measured fast setting (see the issue 5 note).
 struct PngOptions {
-  /// zlib level 0..9. 4: antialiased frames (issue 12) compress 27 % worse than multisampled
-  /// ones at level 1 (16.5 kB against 13.0 kB a frame), which took the default run's
-  /// report.html past its 1.5 MB budget; level 4 makes them 12.2 kB for 2.8 ms instead of 1.6.
-  int compression_level{4};
+  /// zlib level 0..9. 3: the default run's report.html, which inlines its 61 frames, stays
+  /// within its 1.5 MB (15.9 kB a frame, 1.64 ms; level 1 16.5 kB, 1.53 ms, went past it;
+  /// level 4, 12.2 kB for 2.8 ms, cost the default run 55 ms: its slow deflate is 60 % of the
+  /// run's CPU).
+  int compression_level{3};
   int strategy{-1};  ///< zlib strategy; -1 = the default chosen by measurement
   int filter{-1};    ///< PNG filter mask; -1 = the default chosen by measurement
 };

@@ -64,9 +64,9 @@ report::RunFacts facts_of(const LoadedScenario& loaded, const StateLog& log) {
 }
 
 // The PNG level of a run's pictures. report.html inlines every frame of an animation of at most
-// ReportPage::max_frames frames, so those are encoded smaller (the default level, 4: the default
+// ReportPage::max_frames frames, so those are encoded smaller (the default level, 3: the default
 // run's page stays within its 1.5 MB); a longer animation, of which the page embeds only a
-// sample, is bound by encoding and gets zlib level 1 (about 1.7x faster, 35 % larger files).
+// sample, is bound by encoding and gets zlib level 1 (about 7 % faster, 4 % larger files).
 namespace {
 int picture_png_level(const StateLog& log, const render::RenderOptions& ro) {
   if (!ro.frames) return ro.png.compression_level;

@@ -1,5 +1,6 @@
 #include "render/scene/svg.hpp"
 
+#include "render/scene/simplify.hpp"
 #include "render/scene/text_baseline.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <string_view>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 namespace skelarm::render {
 
@@ -67,9 +69,14 @@ class SvgWriter {
     if (p.dash_px > 0.0)
       out_ += " stroke-dasharray=\"" + num(p.dash_px) + " " + num(std::max(0.0, p.gap_px)) + "\"";
     out_ += " points=\"";
-    for (std::size_t i = 0; i < p.points.size(); ++i) {
+    std::vector<Vec2> pixels;
+    pixels.reserve(p.points.size());
+    for (const Vec2& q : p.points)
+      pixels.push_back(px(q, p.space));
+    const std::vector<std::size_t> kept = simplified_indices(pixels, kSvgSimplifyPx);
+    for (std::size_t i = 0; i < kept.size(); ++i) {
       if (i) out_ += ' ';
-      point(px(p.points[i], p.space));
+      point(pixels[kept[i]]);
     }
     // A single point is a dot of the line's width, as the canvas draws it.
     if (p.points.size() == 1) {

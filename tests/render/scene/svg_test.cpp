@@ -5,12 +5,14 @@
 
 #include "render/scene/svg.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "render/scene/plot.hpp"
+#include "render/scene/simplify.hpp"
 #include "scene_support.hpp"
 #include "support/skip.hpp"
 #include "svg_support.hpp"
@@ -224,13 +226,26 @@ TEST_CASE("scene_svg of a plot keeps its series, coordinates and tick labels", "
   for (std::size_t i = 0; i < lines.size(); ++i) {
     INFO("polyline " << i);
     const auto pts = svg_points(lines[i]->attrs.at("points"));
-    REQUIRE(pts.size() == std::max<std::size_t>(scene_lines[i]->points.size(), 2));
-    for (std::size_t k = 0; k < scene_lines[i]->points.size(); ++k) {
-      const Vec2 p = scene_lines[i]->space == Space::world
-                         ? scene.view.to_pixel(scene_lines[i]->points[k])
-                         : scene_lines[i]->points[k];
-      CHECK_THAT(pts[k].first, WithinAbs(p.x, kSvgTol));
-      CHECK_THAT(pts[k].second, WithinAbs(p.y, kSvgTol));
+    std::vector<Vec2> scene_px;
+    for (const Vec2& q : scene_lines[i]->points)
+      scene_px.push_back(scene_lines[i]->space == Space::world ? scene.view.to_pixel(q) : q);
+    // The SVG's points are the scene's, rounded, those simplified_indices keeps.
+    const std::vector<std::size_t> kept = simplified_indices(scene_px, kSvgSimplifyPx);
+    REQUIRE(pts.size() == std::max<std::size_t>(kept.size(), 2));
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      CHECK_THAT(pts[k].first, WithinAbs(scene_px[kept[k]].x, kSvgTol));
+      CHECK_THAT(pts[k].second, WithinAbs(scene_px[kept[k]].y, kSvgTol));
+    }
+    // And the SVG line passes within kSvgSimplifyPx (+ rounding) of every point of the scene.
+    for (std::size_t k = 0; k + 1 < kept.size(); ++k) {
+      const Vec2 a{pts[k].first, pts[k].second}, b{pts[k + 1].first, pts[k + 1].second};
+      for (std::size_t j = kept[k]; j <= kept[k + 1]; ++j) {
+        const Vec2 p = scene_px[j];
+        const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+        const double u =
+            l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+        CHECK(std::hypot(p.x - a.x - u * dx, p.y - a.y - u * dy) <= kSvgSimplifyPx + 2 * kSvgTol);
+      }
     }
     CHECK(lines[i]->attrs.at("stroke") == to_string(scene_lines[i]->color));
   }
@@ -246,7 +261,14 @@ TEST_CASE("scene_svg of a plot keeps its series, coordinates and tick labels", "
     CHECK(std::find(shown.begin(), shown.end(), tick) != shown.end());
   for (const char* name : {"j1", "j2", "Joint error", "time [s]", "e [rad]"})
     CHECK(std::find(shown.begin(), shown.end(), name) != shown.end());
-  // The two series: the full-resolution data, one dashed.
+  // The 201-point series are long enough to be simplified: the SVG holds fewer points.
+  std::size_t svg_total = 0, scene_total = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    svg_total += svg_points(lines[i]->attrs.at("points")).size();
+    scene_total += std::max<std::size_t>(scene_lines[i]->points.size(), 2);
+  }
+  CHECK(svg_total + 100 < scene_total);
+  // One of the two series is dashed.
   std::size_t dashed = 0;
   for (const SvgElement* l : lines)
     dashed += l->attrs.count("stroke-dasharray");
