@@ -56,6 +56,9 @@ if(NOT SKELARM_ENGINE_ONLY)
   skelarm_test_suite(cli FOLDERS tools LIBS skelarm::io nlohmann_json::nlohmann_json)
   if(TARGET skelarm_cli_tests)
     target_compile_definitions(skelarm_cli_tests PRIVATE SKELARM_BINARY="$<TARGET_FILE:skelarm>")
+    if(SKELARM_STATIC_RUNTIME)
+      target_compile_definitions(skelarm_cli_tests PRIVATE SKELARM_STATIC_RUNTIME=1)
+    endif()
     add_dependencies(skelarm_cli_tests skelarm)
     # The hostile-input suite (every test case tagged [hostile]) as one ctest entry labelled
     # "hostile", so CI runs it as its own stage: ctest -L hostile. Catch2 v2's test discovery

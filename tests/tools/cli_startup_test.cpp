@@ -65,6 +65,19 @@ TEST_CASE("commands that draw nothing start without any GL library", "[cli][star
   }
 }
 
+TEST_CASE("the binary starts with libc, libm and libnlopt only", "[cli][startup]") {
+  const auto r = run_skelarm({"--version"}, {}, {kTrace});
+  REQUIRE(r.exit_code == 0);
+  const auto objects = mapped_objects(r.err);
+  CHECK(objects.count("libc.so.6") == 1);
+  // toml++ is compiled in (engine/io/toml_library.cpp) in every build.
+  CHECK(objects.count("libtomlplusplus.so.3") == 0);
+#if defined(SKELARM_STATIC_RUNTIME)
+  // libstdc++, libgcc_s, libpng, zlib, FreeType and Brotli are linked statically.
+  CHECK(objects == std::set<std::string>{"libc.so.6", "libm.so.6", "libnlopt.so.0"});
+#endif
+}
+
 TEST_CASE("a command that draws loads the GL backend when it draws", "[cli][startup]") {
   const std::string out = skelarm::test::fresh_dir("startup_render").string();
   const auto r = run_skelarm(
