@@ -58,8 +58,10 @@ std::vector<report::Threshold> parse_cli_thresholds(const std::vector<std::strin
   return out;
 }
 
-report::RunFacts facts_of(const LoadedScenario& loaded, const StateLog& log) {
+report::RunFacts facts_of(const LoadedScenario& loaded, const StateLog& log,
+                          const BuiltRun* built) {
   if (loaded.log_only) return report::log_only_facts(log);
+  if (built) return report::run_facts(loaded.scenario, *built, log);
   return report::run_facts(loaded.scenario, build_loaded(loaded), log);
 }
 
@@ -186,9 +188,9 @@ void check_thresholds_syntax(const std::vector<std::string>& thresholds) {
 ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
                               const fs::path& dir, const ProductOptions& options,
                               std::map<std::string, double> wall, const std::string& log_file,
-                              const AfterRender& after_render) {
+                              const AfterRender& after_render, const BuiltRun* built) {
   ProductOutcome outcome;
-  const report::RunFacts facts = facts_of(loaded, log);
+  const report::RunFacts facts = facts_of(loaded, log, built);
   const render::RenderOptions settings = render_options(loaded.scenario, options);
   std::vector<std::pair<std::string, std::string>> svgs;  // the figures, for the report
   if (options.render) {

@@ -42,11 +42,13 @@ using AfterRender = std::function<void(std::map<std::string, double>& wall)>;
 
 /// Write the products of `log` into `dir`. `wall` holds the stage times so far (load,
 /// simulate); `log_file` names the log in the report; `after_render` (when set) runs between
-/// the pictures and the report. Throws render::GlUnavailable,
+/// the pictures and the report; `built` (when given) is the run that made `log`, whose
+/// reference the report uses instead of building the run again. Throws render::GlUnavailable,
 /// std::invalid_argument for a bad threshold, std::runtime_error when a file cannot be written.
 ProductOutcome write_products(const LoadedScenario& loaded, const StateLog& log,
                               const std::filesystem::path& dir, const ProductOptions& options,
                               std::map<std::string, double> wall, const std::string& log_file,
-                              const AfterRender& after_render = {});
+                              const AfterRender& after_render = {},
+                              const BuiltRun* built = nullptr);
 
 }  // namespace skelarm::cli

@@ -166,7 +166,8 @@ BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* wa
 }
 
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
-                                RunStatus* status, std::string* reason) {
+                                RunStatus* status, std::string* reason,
+                                std::optional<BuiltRun>* built_out) {
   std::vector<std::string> warnings;
   BuiltRun built = build_loaded(loaded, &warnings);
   for (const std::string& w : warnings)
@@ -197,6 +198,7 @@ StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& 
       io::meta_from_toml(io::save_scenario(portable_scenario(loaded)), "scenario");
   log.extra["run"] = io::to_meta(io::run_record(built, run));
   log.extra["provenance"] = provenance();
+  if (built_out) built_out->emplace(std::move(built));
   return std::move(log);
 }
 
@@ -206,9 +208,11 @@ namespace {
 ProductOutcome staged_products(const LoadedScenario& loaded, const StateLog& log,
                                const fs::path& dir, const ProductOptions& products,
                                std::map<std::string, double> wall, const std::string& log_file,
-                               const AfterRender& after_render = {}) {
+                               const AfterRender& after_render = {},
+                               const BuiltRun* built = nullptr) {
   try {
-    return write_products(loaded, log, dir, products, std::move(wall), log_file, after_render);
+    return write_products(loaded, log, dir, products, std::move(wall), log_file, after_render,
+                          built);
   } catch (const render::GlUnavailable& e) {
     throw OutputError(std::string(e.what()) + " (--no-render skips the pictures)");
   } catch (const std::invalid_argument&) {
@@ -323,7 +327,8 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   const auto start = std::chrono::steady_clock::now();
   RunOutcome outcome;
   std::string reason;
-  StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason);
+  std::optional<BuiltRun> built;
+  StateLog log = simulate_with_metadata(loaded, options, &outcome.status, &reason, &built);
   throw_if_interrupted();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -345,9 +350,11 @@ RunOutcome run_and_write(const LoadedScenario& loaded, const RunOptions& options
   products.progress_label = options.progress_label;
   const ProductOutcome p = staged_products(
       loaded, log, staging.path(), products, {{"load", options.load_seconds}, {"simulate", wall}},
-      "run.sklog.npz", [&](std::map<std::string, double>& stages) {
+      "run.sklog.npz",
+      [&](std::map<std::string, double>& stages) {
         stages["log"] = log_written.valid() ? log_written.get() : log_wall;
-      });
+      },
+      built ? &*built : nullptr);
   throw_if_interrupted();  // the last moment a signal keeps the previous folder
   staging.commit();
 

@@ -137,9 +137,11 @@ RunOutcome products_for_log(const std::filesystem::path& log_file, const std::fi
 BuiltRun build_loaded(const LoadedScenario& loaded, std::vector<std::string>* warnings = nullptr);
 
 /// The log of one simulated scenario with its metadata ([extra.source_config], [extra.run],
-/// [extra.provenance]) filled in.
+/// [extra.provenance]) filled in. The run it built and simulated is moved into `built` when
+/// given (its reference and IK health serve the report; its controller has run).
 StateLog simulate_with_metadata(const LoadedScenario& loaded, const RunOptions& options,
-                                RunStatus* status, std::string* reason);
+                                RunStatus* status, std::string* reason,
+                                std::optional<BuiltRun>* built = nullptr);
 
 /// Install SIGINT/SIGTERM handlers that make the next progress callback or stage boundary abort
 /// the run (throw_if_interrupted).

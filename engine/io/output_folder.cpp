@@ -12,7 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <regex>
+#include <string_view>
 #include <system_error>
 #include <thread>
 
@@ -184,17 +184,38 @@ std::string safe_component(std::string_view name, std::string_view fallback) {
   return out;
 }
 
+namespace {
+
+/// The process id in a staging folder's name ".<name>.tmp-<pid>-<n>" for `name`; 0 when `entry`
+/// is not such a name.
+long staging_pid(std::string_view entry, std::string_view name) {
+  const auto digits = [&](std::size_t from) {
+    std::size_t to = from;
+    while (to < entry.size() && entry[to] >= '0' && entry[to] <= '9')
+      ++to;
+    return to;
+  };
+  const std::string prefix = "." + std::string(name) + ".tmp-";
+  if (entry.substr(0, prefix.size()) != prefix) return 0;
+  const std::size_t pid_end = digits(prefix.size());
+  if (pid_end == prefix.size() || pid_end > prefix.size() + 18 || pid_end >= entry.size() ||
+      entry[pid_end] != '-')
+    return 0;
+  const std::size_t end = digits(pid_end + 1);
+  if (end == pid_end + 1 || end != entry.size()) return 0;
+  return std::stol(std::string(entry.substr(prefix.size(), pid_end - prefix.size())));
+}
+
+}  // namespace
+
 int remove_stale_staging(const fs::path& destination) {
-  const std::regex pattern("\\." +
-                           std::regex_replace(destination.filename().string(),
-                                              std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
-                           R"(\.tmp-(\d+)-\d+)");
+  const std::string own = destination.filename().string();
   int removed = 0;
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(parent_of(destination), ec)) {
-    std::smatch m;
     const std::string name = e.path().filename().string();
-    if (!std::regex_match(name, m, pattern) || process_alive(std::stol(m[1].str()))) continue;
+    const long pid = staging_pid(name, own);
+    if (pid == 0 || process_alive(pid)) continue;
     const bool ours = fs::exists(e.path() / marker_name(FolderKind::run)) ||
                       fs::exists(e.path() / marker_name(FolderKind::batch));
     if (ours && fs::remove_all(e.path(), ec) > 0) ++removed;

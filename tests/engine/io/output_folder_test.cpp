@@ -166,6 +166,31 @@ TEST_CASE("output folder: stale staging of a killed run is removed, nothing else
   CHECK(names_in(dir.path()) == expected);
 }
 
+TEST_CASE("output folder: only names of the form .<name>.tmp-<pid>-<n> count as staging",
+          "[io][output]") {
+  TempDir dir("out-stale-names");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const std::string pid = std::to_string(dead);
+  // A destination whose name has characters a pattern would treat as special.
+  const std::string name = "r.n+1";
+  std::vector<std::string> kept;
+  for (const std::string& other : std::vector<std::string>{
+           ".rXn+1.tmp-" + pid + "-0", ".r.n1.tmp-" + pid + "-0", ".r.n+1.tmp-" + pid + "-",
+           ".r.n+1.tmp-" + pid + "-0x", ".r.n+1.tmp--0", ".r.n+1.tmp-" + pid,
+           "r.n+1.tmp-" + pid + "-0", ".r.n+1.tmp-99999999999999999999999-0",
+           ".r.n+1.tmp-" + pid + "-0.old"}) {
+    write(dir.path() / other / ".skelarm-run", "a dead run's marker, but not our name");
+    kept.push_back(other);
+  }
+  write(dir.path() / (".r.n+1.tmp-" + pid + "-12") / ".skelarm-run", "stale: removed");
+  commit_run(dir.path() / name, "a.txt", "a");
+  kept.push_back(name);
+  std::sort(kept.begin(), kept.end());
+  CHECK(names_in(dir.path()) == kept);
+}
+
 TEST_CASE("output folder: concurrent commits into one destination all land whole", "[io][output]") {
   TempDir dir("out-concurrent");
   const fs::path dest = dir.path() / "shared";
