@@ -9,6 +9,12 @@ find_path(SKELARM_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)
 skelarm_include_root(skelarm_io engine io)
 target_include_directories(skelarm_io SYSTEM PRIVATE ${SKELARM_TOMLPLUSPLUS_INCLUDE})
 target_compile_definitions(skelarm_io PRIVATE TOML_HEADER_ONLY=0)
+# toml++'s own code keeps the settings Debian's libtomlplusplus.so is built with: assertions off
+# and no sanitizer instrumentation, also in the sanitizer and fuzzing builds. Instrumented, the
+# fuzzers stop inside toml++ 3.3.0 itself (an assumption in parse_key, an unreachable branch in
+# is_non_ascii_horizontal_whitespace); see docs/notes/toml-plusplus.md.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/toml_library.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-sanitize=all")
 target_link_libraries(skelarm_io PUBLIC skelarm::engine)
 skelarm_target_defaults(skelarm_io)
 # .sklog.npz archives are written with zlib (npz_writer.cpp: raw deflate on several threads)
