@@ -12,6 +12,7 @@
 #include "engine/io/input_error.hpp"
 #include "engine/io/npy.hpp"
 #include "engine/io/toml_depth.hpp"
+#include "engine/io/toml_guard.hpp"
 
 namespace skelarm::io {
 namespace {
@@ -357,15 +358,9 @@ std::string meta_to_toml(const MetaValue& root) {
 }
 
 MetaValue meta_from_toml(std::string_view text, const std::string& source_name) {
-  check_toml_depth(text, source_name);  // before toml++ and convert() recurse once per level
-  toml::table doc;
-  try {
-    doc = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(source_name, static_cast<int>(b.line), static_cast<int>(b.column), "",
-                     std::string(e.description()));
-  }
+  // Depth checked before toml++ and convert() recurse once per level; the characters toml++
+  // 3.3 mishandles refused (a log's metadata is as untrusted as a scenario).
+  const toml::table doc = parse_untrusted_toml(text, source_name);
   return convert_table(doc, source_name, 0);
 }
 

@@ -6,18 +6,14 @@
 #include <sstream>
 
 #include "engine/io/scenario_file.hpp"
+#include "engine/io/toml_guard.hpp"
 
 namespace skelarm::io {
 
 namespace {
 
 toml::table parse_plain(std::string_view text, const std::string& source_name) {
-  try {
-    return toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source_name, static_cast<int>(e.source().begin.line),
-                     static_cast<int>(e.source().begin.column), "", std::string(e.description()));
-  }
+  return parse_untrusted_toml(text, source_name);  // a sweep file is untrusted input too
 }
 
 /// The first and last line (1-based) a node's text covers, recursing into tables and arrays

@@ -268,3 +268,26 @@ TEST_CASE("meta_toml: nesting deeper than the limit is refused both ways", "[io]
   root["x"] = deep.array().front();
   CHECK(meta_from_toml(meta_to_toml(root), "w.toml") == root);
 }
+
+TEST_CASE("meta_toml: characters toml++ 3.3 mishandles are refused where they stand",
+          "[io][npz][meta][hostile]") {
+  // U+0416 (Cyrillic Zhe) and U+00E9 lie in toml++ 3.3's broken whitespace lookup blocks: a
+  // log's metadata with one after a key reached its undefined behaviour (a fuzzer found it).
+  for (const auto& [text, where] :
+       {std::pair{std::string("a\xD0\x96 = 1\n"), std::string("meta:1:2: ")},
+        std::pair{std::string("[run]\ndt\xC3\xA9 = 0.002\n"), std::string("meta:2:3: ")}}) {
+    INFO(text);
+    try {
+      meta_from_toml(text, "meta");
+      FAIL("accepted");
+    } catch (const skelarm::io::InputError& e) {
+      CHECK_THAT(e.what(), StartsWith(where));
+      CHECK_THAT(e.what(), Contains("outside strings and comments TOML allows only ASCII"));
+    }
+  }
+  // Inside strings and comments they are text like any other.
+  const MetaValue ok = meta_from_toml("a = \"\xD0\x96\xC3\xA9\" # \xD0\x96\n", "meta");
+  const MetaValue* a = ok.find("a");
+  REQUIRE(a != nullptr);
+  CHECK(*a == MetaValue("\xD0\x96\xC3\xA9"));
+}
